@@ -28,6 +28,11 @@ struct Surface {
   std::vector<int> node;                   // deformable: mesh node of each vertex
   std::vector<std::array<int, 3>> tris;
   std::vector<std::array<int, 3>> neighbor;  // triangle across edge k (k, k+1), -1 if none
+  // Deformable Tet10 masters: the 6-node facets (local vertex ids). Facet f
+  // owns the flat sub-triangles tris[4f .. 4f+3] (broad phase, pseudo-
+  // normals); the gap is computed on the curved facet.
+  std::vector<std::array<int, 6>> quads;
+  std::vector<std::array<int, 3>> quad_neighbor;  // facet across edge k (corners k, k+1), -1 if none
   RigidMotion motion;
   std::optional<Eigen::Isometry3d> pose;
   double mean_edge = 0.0;
@@ -50,6 +55,19 @@ struct Surface {
         } else {
           neighbor[t][k] = it->second.first;
           neighbor[it->second.first][it->second.second] = static_cast<int>(t);
+        }
+      }
+    quad_neighbor.assign(quads.size(), {-1, -1, -1});
+    std::map<std::pair<int, int>, int> quad_edges;
+    for (size_t f = 0; f < quads.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto key = std::minmax(quads[f][k], quads[f][(k + 1) % 3]);
+        auto it = quad_edges.find(key);
+        if (it == quad_edges.end()) {
+          quad_edges[key] = static_cast<int>(f) * 3 + k;
+        } else {
+          quad_neighbor[f][k] = it->second / 3;
+          quad_neighbor[it->second / 3][it->second % 3] = static_cast<int>(f);
         }
       }
     const std::vector<Eigen::Vector3d>& X = ref;
@@ -82,6 +100,28 @@ struct Surface {
       boxes[t] = box;
     }
     if (rebuild_tree) bvh.Build(boxes);
+  }
+
+  bool quadratic() const { return !quads.empty(); }
+  QuadNodes QuadX(int f) const {
+    QuadNodes q;
+    for (int k = 0; k < 6; ++k) q[k] = x[quads[f][k]];
+    return q;
+  }
+  // Pseudo-normal of edge k of curved facet f at the closest point c: the sum
+  // of the unit normals of both facets at that point.
+  Eigen::Vector3d QuadEdgeNormal(int f, int k, const QuadNodes& xf, const QuadClosest& c) const {
+    Eigen::Vector3d n = QuadNormal(xf, c.xi, c.eta);
+    const int o = quad_neighbor[f][k];
+    if (o < 0) return n;
+    int ko = 0;
+    for (int j = 0; j < 3; ++j)
+      if (quads[o][j] != quads[f][k] && quads[o][j] != quads[f][(k + 1) % 3]) ko = (j + 1) % 3;
+    // Neighbour's edge ko runs from its corner ko to ko+1.
+    const double to = quads[o][ko] == quads[f][k] ? c.t : 1.0 - c.t;
+    const double L[3] = {ko == 0 ? 1 - to : (ko == 2 ? to : 0.0), ko == 0 ? to : (ko == 1 ? 1 - to : 0.0),
+                         ko == 1 ? to : (ko == 2 ? 1 - to : 0.0)};
+    return n + QuadNormal(QuadX(o), L[1], L[2]);
   }
 
   Eigen::Vector3d EdgeNormal(int t, int k) const {
@@ -407,8 +447,14 @@ Surface MakeDeformableSurface(const Model& m, const std::string& set, const std:
       }
       v[k] = it->second;
     }
+    if (f.num_nodes != facets[0].num_nodes)
+      throw std::invalid_argument("contact: facet set '" + set + "' mixes " +
+                                  std::to_string(facets[0].num_nodes) + "- and " +
+                                  std::to_string(f.num_nodes) + "-node facets");
     if (f.num_nodes == 6) {
-      // Quadratic facet: 4 flat sub-triangles through all 6 nodes.
+      // Quadratic facet (the gap is computed on the curved facet); its 4 flat
+      // sub-triangles through all 6 nodes serve the broad phase.
+      s.quads.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
       s.tris.push_back({v[0], v[3], v[5]});
       s.tris.push_back({v[3], v[1], v[4]});
       s.tris.push_back({v[5], v[4], v[2]});
@@ -532,6 +578,14 @@ void Contact::Update(const Eigen::VectorXd& u, double t) {
         c.clear();
         for (int tri : hits) {
           if (ms.boxes[tri].Dist2(xs) > r2) continue;
+          if (ms.quadratic()) {  // candidates are curved facets
+            const int f = tri / 4;
+            bool shared = false;
+            for (int k = 0; k < sp.nn && !shared; ++k)
+              for (int j = 0; j < 6 && !shared; ++j) shared = ms.node[ms.quads[f][j]] == sp.node[k];
+            if (!shared) c.push_back(f);
+            continue;
+          }
           if (!ms.rigid) {
             const auto& tr = ms.tris[tri];
             bool shared = false;
@@ -541,6 +595,10 @@ void Contact::Update(const Eigen::VectorXd& u, double t) {
             if (shared) continue;
           }
           c.push_back(tri);
+        }
+        if (ms.quadratic()) {
+          std::sort(c.begin(), c.end());
+          c.erase(std::unique(c.begin(), c.end()), c.end());
         }
       }
     }
@@ -554,11 +612,13 @@ std::vector<std::pair<int, int>> Contact::Couplings() const {
       const Surface& ms = impl_->surfaces[p.master];
       if (ms.rigid) continue;
       const SlaveSet& ss = impl_->slaves[p.slave];
+      const int nv = ms.quadratic() ? 6 : 3;
       for (size_t i = 0; i < ss.points.size(); ++i)
         for (int tri : p.candidates[i])
-          for (int k = 0; k < 3; ++k)
+          for (int k = 0; k < nv; ++k)
             for (int a = 0; a < ss.points[i].nn; ++a)
-              out.emplace_back(ss.points[i].node[a], ms.node[ms.tris[tri][k]]);
+              out.emplace_back(ss.points[i].node[a],
+                               ms.node[ms.quadratic() ? ms.quads[tri][k] : ms.tris[tri][k]]);
     }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -611,6 +671,50 @@ Closest FindClosest(const Surface& ms, const std::vector<int>& cand, const Eigen
   return best;
 }
 
+// Closest curved facet of a quadratic (Tet10) master.
+struct QuadHit {
+  int facet = -1;
+  QuadClosest cp;
+  QuadNodes x;
+  double sign = 1.0;
+  double g = 0.0;
+};
+
+QuadHit FindClosestQuad(const Surface& ms, const std::vector<int>& cand, const Eigen::Vector3d& xs,
+                        double tiny2) {
+  QuadHit best;
+  best.cp.dist2 = std::numeric_limits<double>::infinity();
+  for (int f : cand) {
+    const QuadNodes xf = ms.QuadX(f);
+    const QuadClosest cp = ClosestOnQuadTriangle(xs, xf);
+    if (cp.dist2 < best.cp.dist2) {
+      best.facet = f;
+      best.cp = cp;
+      best.x = xf;
+    }
+  }
+  if (best.facet < 0) return best;
+  Eigen::Vector3d pn;
+  const Feature ft = best.cp.feature;
+  if (ft == Feature::kFace) {
+    pn = QuadNormal(best.x, best.cp.xi, best.cp.eta);
+  } else if (ft == Feature::kEdge01 || ft == Feature::kEdge12 || ft == Feature::kEdge20) {
+    pn = ms.QuadEdgeNormal(best.facet, static_cast<int>(ft) - static_cast<int>(Feature::kEdge01),
+                           best.x, best.cp);
+  } else {
+    pn = ms.vert_n[ms.quads[best.facet][static_cast<int>(ft) - static_cast<int>(Feature::kVertex0)]];
+  }
+  // On the surface (within round-off) only the face formula is differentiable.
+  if (best.cp.dist2 <= tiny2) best.cp.feature = Feature::kFace;
+  const double d = (xs - best.cp.point).dot(pn);
+  best.sign = d >= 0 ? 1.0 : -1.0;
+  if (best.cp.feature == Feature::kFace)
+    best.g = (xs - best.cp.point).dot(QuadNormal(best.x, best.cp.xi, best.cp.eta));
+  else
+    best.g = best.sign * std::sqrt(best.cp.dist2);
+  return best;
+}
+
 }  // namespace
 
 double Contact::Assemble(const Eigen::VectorXd& u, double /*t*/, Eigen::VectorXd* f_int, BlockSink* K) {
@@ -636,6 +740,45 @@ double Contact::Assemble(const Eigen::VectorXd& u, double /*t*/, Eigen::VectorXd
         if (p.candidates[i].empty()) continue;
         const SlavePoint& sp = ss.points[i];
         const Eigen::Vector3d xs = PointPosition(model_, sp, u);
+        if (ms.quadratic()) {
+          const QuadHit c = FindClosestQuad(ms, p.candidates[i], xs, tiny2);
+          if (c.facet < 0 || std::abs(c.g) > p.radius) continue;
+          st.near = true;
+          st.g = c.g;
+          const double eps = p.eps_scale / sp.h;
+          const double pn = p.lambda[i] - eps * c.g;
+          if (pn < 0 || (pn == 0 && c.g > 0)) continue;
+          st.p = pn;
+          const double wA = p.weight * sp.w;
+          const Jet<21> g = QuadFeatureGap(c.cp, xs, c.x, c.sign, K != nullptr);
+          const Eigen::Vector3d gx = g.g.head<3>();
+          int mn[6];
+          for (int k = 0; k < 6; ++k) mn[k] = ms.node[ms.quads[c.facet][k]];
+          if (f_int) {
+            for (int a = 0; a < sp.nn; ++a) f_int->segment<3>(3 * sp.node[a]) -= wA * pn * sp.N[a] * gx;
+            for (int k = 0; k < 6; ++k) f_int->segment<3>(3 * mn[k]) -= wA * pn * g.g.segment<3>(3 + 3 * k);
+          }
+          if (K) {
+            const Eigen::Matrix<double, 21, 21> Kl = wA * (eps * g.g * g.g.transpose() - pn * g.h);
+            const Eigen::Matrix3d Kss = Kl.block<3, 3>(0, 0);
+            for (int a = 0; a < sp.nn; ++a) {
+              for (int b = 0; b < sp.nn; ++b) K->Add(sp.node[a], sp.node[b], (sp.N[a] * sp.N[b]) * Kss);
+              for (int k = 0; k < 6; ++k) {
+                K->Add(sp.node[a], mn[k], sp.N[a] * Kl.block<3, 3>(0, 3 + 3 * k));
+                K->Add(mn[k], sp.node[a], sp.N[a] * Kl.block<3, 3>(3 + 3 * k, 0));
+              }
+            }
+            for (int k = 0; k < 6; ++k)
+              for (int l = 0; l < 6; ++l) K->Add(mn[k], mn[l], Kl.block<3, 3>(3 + 3 * k, 3 + 3 * l));
+          }
+          rep.energy += wA * pn * pn / (2 * eps);
+          rep.max_penetration = std::max(rep.max_penetration, -c.g);
+          rep.area += wA;
+          rep.force += p.sign * wA * pn * gx;
+          rep.normal_force += wA * pn;
+          ++rep.active_points;
+          continue;
+        }
         const Closest c = FindClosest(ms, p.candidates[i], xs, tiny2);
         if (c.tri < 0 || std::abs(c.g) > p.radius) continue;
         st.near = true;

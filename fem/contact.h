@@ -6,15 +6,16 @@
 // the facet's shape functions (Tet10: quadratic, so the forces are the
 // consistent nodal loads). The master is a triangle surface: a rigid
 // triangle mesh with a pose over time, or a deformable facet set (Tet4
-// triangles; Tet10 facets split into 4 flat sub-triangles through their 6
-// nodes). The gap g of a point is the signed distance to the closest feature
-// (face, edge or vertex) of the master; its sign comes from angle-weighted
+// triangles; Tet10: the curved 6-node facets, with closest-point projection
+// on the quadratic surface and master reactions distributed with the
+// quadratic shape functions). The gap g of a point is the signed distance to
+// the closest feature (face, edge or vertex) of the master; its sign comes from angle-weighted
 // pseudo-normals, so g and its gradient are continuous across edges and
 // vertices of coarse triangulations. Contact pressure
 // p = max(lambda - eps g, 0) [MPa], point force p * w * A along grad g,
 // energy w A p^2 / (2 eps). The tangent is the exact second derivative of
 // that energy with respect to every dof the gap depends on (slave facet
-// nodes, and the master triangle's nodes for deformable masters), including
+// nodes, and the master facet's 3 or 6 nodes for deformable masters), including
 // the change of the normal / closest point (forward-mode second-order
 // differentiation of the closed-form gap of the closest feature).
 // See fem/CONTACT.md.

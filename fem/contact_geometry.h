@@ -9,6 +9,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 
 namespace cosim::fem::contact_detail {
 
@@ -184,5 +186,43 @@ Jet<N> FeatureGap(Feature f, const JetVec<N>& x, const JetVec<N>& a, const JetVe
     }
   }
 }
+
+
+// ---------------------------------------------------------------------------
+// Quadratic (6-node) triangle facets: X(xi, eta) = sum N_i x_i with corner
+// nodes 0, 1, 2 at (0,0), (1,0), (0,1) and mid-edge nodes 3 (0-1), 4 (1-2),
+// 5 (2-0); L0 = 1 - xi - eta, L1 = xi, L2 = eta, N_k = L_k (2 L_k - 1),
+// N_{3+k} = 4 L_k L_{k+1}. Edge k runs from corner k (t = 0) to corner k+1
+// (t = 1) through node 3+k.
+using QuadNodes = std::array<Eigen::Vector3d, 6>;
+
+// Shape functions and their parametric derivatives at (xi, eta).
+void QuadShape(double xi, double eta, double N[6], double dN[6][2]);
+Eigen::Vector3d QuadPosition(const QuadNodes& x, double xi, double eta);
+// Unit normal (X,xi x X,eta normalised; positive on the counter-clockwise side).
+Eigen::Vector3d QuadNormal(const QuadNodes& x, double xi, double eta);
+
+// Closest point of the curved facet to p (constrained to the parametric
+// triangle): interior (Newton on (xi, eta) from the best of the 4 flat
+// sub-triangles through the 6 nodes), else the closest point on the three
+// quadratic edge curves (1-D Newton), which may be a corner.
+struct QuadClosest {
+  Feature feature = Feature::kFace;  // kFace, kEdge01/12/20 (edge k), kVertex0..2
+  double xi = 0.0, eta = 0.0;        // parametric point (also set for edges / corners)
+  double t = 0.0;                    // edge parameter (edge features)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double dist2 = 0.0;
+};
+QuadClosest ClosestOnQuadTriangle(const Eigen::Vector3d& p, const QuadNodes& x);
+
+// Signed gap of p to the feature `c` of the curved facet, as a jet over
+// z = (p, x_0, ..., x_5) (21 variables). Face: (p - X(xi*)) . n(xi*), with
+// xi*(z) the closest-point projection (its dependence on z is included in
+// the Hessian by implicit differentiation). Edge: sign * distance to the edge
+// curve (envelope of the 1-D projection); corner: sign * distance to the
+// node. With hessian = false only the value and gradient are filled (the
+// gradient is then n, -N_i n in closed form).
+Jet<21> QuadFeatureGap(const QuadClosest& c, const Eigen::Vector3d& p, const QuadNodes& x,
+                       double sign, bool hessian);
 
 }  // namespace cosim::fem::contact_detail

@@ -127,6 +127,74 @@ TEST(ContactGeometry, ClosestPointFeatures) {
   }
 }
 
+// Curved 6-node master facet: the closest point is the true one (dense
+// sampling of the facet), and the gap's gradient and Hessian with respect to
+// the slave point and all 6 master nodes (21 variables, including the moving
+// projection point and normal) match central differences, for interior,
+// edge and corner projections, above and below the facet.
+TEST(ContactGeometry, CurvedFacetGapMatchesFiniteDifferences) {
+  using namespace contact_detail;
+  QuadNodes x = {Eigen::Vector3d(0, 0, 0),      Eigen::Vector3d(1, 0.1, 0.1),
+                 Eigen::Vector3d(-0.1, 1, -0.05), Eigen::Vector3d(0.5, -0.05, 0.12),
+                 Eigen::Vector3d(0.5, 0.6, 0.1),  Eigen::Vector3d(-0.1, 0.5, -0.1)};
+  struct Case {
+    Eigen::Vector3d p;
+    std::vector<Feature> want;
+  };
+  const std::vector<Case> cases = {
+      {{0.3, 0.3, 0.25}, {Feature::kFace}},
+      {{0.25, 0.2, -0.2}, {Feature::kFace}},
+      {{0.5, -0.4, 0.1}, {Feature::kEdge01}},
+      {{0.7, 0.7, -0.1}, {Feature::kEdge12}},
+      {{-0.4, 0.5, 0.1}, {Feature::kEdge20}},
+      {{-0.3, -0.3, 0.2}, {Feature::kVertex0}},
+      {{1.4, -0.1, 0.3}, {Feature::kVertex1}},
+      {{-0.3, 1.4, -0.2}, {Feature::kVertex2}}};
+  auto gap = [](const Eigen::Matrix<double, 21, 1>& z, double sign, bool hess, Feature* f) {
+    QuadNodes y;
+    for (int k = 0; k < 6; ++k) y[k] = z.segment<3>(3 + 3 * k);
+    const QuadClosest c = ClosestOnQuadTriangle(z.head<3>(), y);
+    if (f) *f = c.feature;
+    return QuadFeatureGap(c, z.head<3>(), y, sign, hess);
+  };
+  for (const Case& cs : cases) {
+    Eigen::Matrix<double, 21, 1> z;
+    z.head<3>() = cs.p;
+    for (int k = 0; k < 6; ++k) z.segment<3>(3 + 3 * k) = x[k];
+    const QuadClosest c = ClosestOnQuadTriangle(cs.p, x);
+    double brute = 1e300;
+    for (int i = 0; i <= 400; ++i)
+      for (int j = 0; i + j <= 400; ++j)
+        brute = std::min(brute, (QuadPosition(x, i / 400.0, j / 400.0) - cs.p).squaredNorm());
+    EXPECT_LE(c.dist2, brute + 1e-12) << cs.p.transpose();
+    EXPECT_GT(c.dist2, brute - 1e-4) << cs.p.transpose();
+    Feature f;
+    const double sign = (cs.p - c.point).dot(QuadNormal(x, c.xi, c.eta)) >= 0 ? 1.0 : -1.0;
+    const Jet<21> g = gap(z, sign, true, &f);
+    EXPECT_EQ(f, cs.want[0]) << cs.p.transpose();
+    const Jet<21> g0 = gap(z, sign, false, nullptr);
+    EXPECT_NEAR(g.v, g0.v, 1e-14);
+    EXPECT_LT((g.g - g0.g).norm(), 1e-12);
+    EXPECT_NEAR(std::abs(g.v), std::sqrt(c.dist2), 1e-13);
+    Eigen::Matrix<double, 21, 1> gfd;
+    Eigen::Matrix<double, 21, 21> Hfd;
+    const double h = 1e-6;
+    for (int j = 0; j < 21; ++j) {
+      Eigen::Matrix<double, 21, 1> zp = z, zm = z;
+      zp(j) += h;
+      zm(j) -= h;
+      const Jet<21> a = gap(zp, sign, false, nullptr), b = gap(zm, sign, false, nullptr);
+      gfd(j) = (a.v - b.v) / (2 * h);
+      Hfd.col(j) = (a.g - b.g) / (2 * h);
+    }
+    const double eg = (gfd - g.g).norm() / g.g.norm(), eh = (Hfd - g.h).norm() / g.h.norm();
+    std::printf("curved facet, feature %d: gap %.4f, gradient error %.2e, Hessian error %.2e\n",
+                int(f), g.v, eg, eh);
+    EXPECT_LT(eg, 1e-8) << cs.p.transpose();
+    EXPECT_LT(eh, 1e-6) << cs.p.transpose();
+  }
+}
+
 // Slave nodes penetrating a coarse sphere (an icosahedron, level 0) so that
 // closest features are faces, edges and vertices: the tangent (including the
 // curvature term of edges/vertices) matches finite differences.
@@ -153,7 +221,11 @@ TEST(Contact, TangentMatchesFiniteDifferencesRigidCoarseSphere) {
 }
 
 // Deformable master (large relative sliding, distorted master triangles):
-// the 12x12 node-to-segment tangent couples slave and master nodes exactly.
+// the 12x12 node-to-segment tangent (Tet4) and the 21x21 tangent against the
+// curved 6-node facet (Tet10: random mid-node displacements curve the
+// facets) couple slave and master nodes exactly. In the second pass the
+// lower block's points outside the upper block's footprint lie below its
+// base, so edge and corner projections of the curved facets are active too.
 TEST(Contact, TangentMatchesFiniteDifferencesDeformableTwoPass) {
   for (ElementType type : {ElementType::kTet4, ElementType::kTet10}) {
     Mesh lower = MakeBox(2, 2, 1, 2.0, 2.0, 1.0);
@@ -176,6 +248,8 @@ TEST(Contact, TangentMatchesFiniteDifferencesDeformableTwoPass) {
     for (int i = 0; i < u.size(); ++i) u(i) = U(rng);
     int active = 0;
     const double err = TangentError(&contact, u, &active);
+    std::printf("two-pass tangent, type %d: %d active points, relative error %.2e\n", int(type),
+                active, err);
     EXPECT_GT(active, 3) << int(type);
     EXPECT_LT(err, 1e-6) << int(type);
   }
@@ -412,7 +486,7 @@ TEST(Contact, RotatingRigidPlanePushesBlock) {
 // on the top. The exact solution is a homogeneous uniaxial stress: the
 // transmitted contact pressure is uniform and equal to the load.
 TEST(Contact, NonMatchingPatchTestTransmitsUniformPressure) {
-  for (ElementType type : {ElementType::kTet4}) {
+  for (ElementType type : {ElementType::kTet4, ElementType::kTet10}) {
     Mesh lower = MakeBox(4, 4, 2, 2.0, 2.0, 1.0);
     Mesh upper = MakeMappedBox(3, 3, 2, [](const Eigen::Vector3d& s) {
       return Eigen::Vector3d(2.0 * s(0), 2.0 * s(1), 1.0 + s(2));
@@ -458,8 +532,28 @@ TEST(Contact, NonMatchingPatchTestTransmitsUniformPressure) {
       ulo = std::min(ulo, state.u(3 * n + 2));
       uhi = std::max(uhi, state.u(3 * n + 2));
     }
-    std::printf("u_z spread %g of %g\n", uhi - ulo, ulo);
+    std::printf("u_z spread %g of %g, ", uhi - ulo, ulo);
     EXPECT_LT(uhi - ulo, 0.01 * std::abs(ulo)) << int(type);
+    // Stress in every element of both blocks: uniaxial, nominal stress
+    // sigma_zz * lambda_x * lambda_y = -pressure (dead load per reference
+    // area), lateral stresses zero. lambda from the free lateral faces.
+    auto stretch = [&](const char* set, int dof, double len) {
+      double sum = 0;
+      for (int n : model.mesh.node_sets.at(set)) sum += state.u(3 * n + dof);
+      return 1.0 + sum / model.mesh.node_sets.at(set).size() / len;
+    };
+    const double lx = stretch("xmax", 0, 2.0), ly = stretch("ymax", 1, 2.0);
+    double worst = 0, worst_lateral = 0;
+    Eigen::Vector3d X[10], ue[10];
+    for (int e = 0; e < model.mesh.NumElements(); ++e) {
+      const ElementFields f = ComputeElementFields(solver.assembler().MakeInput(e, state.u, 0.0, X, ue));
+      worst = std::max(worst, std::abs(-f.cauchy(2, 2) * lx * ly / pressure - 1.0));
+      worst_lateral = std::max({worst_lateral, std::abs(f.cauchy(0, 0)) / pressure,
+                                std::abs(f.cauchy(1, 1)) / pressure});
+    }
+    std::printf("element stress error %.3g %%, lateral %.3g %% of p\n", 100 * worst, 100 * worst_lateral);
+    EXPECT_LT(worst, 0.01) << int(type);
+    EXPECT_LT(worst_lateral, 0.01) << int(type);
   }
 }
 
