@@ -1,6 +1,9 @@
 // IK throughput (frames/s), single thread: Wu shoulder model with 22 synthetic markers and
-// the OpenSim bone-pin abduction trial (10 weighted markers, AC point constraint).
+// the OpenSim bone-pin abduction trial (10 weighted markers, AC point constraint, setup
+// accuracy 1e-6). Argument /1: Gauss-Newton predictor + Assembler (default); /0: the
+// Assembler alone (IkOptions::gauss_newton_predictor = false), for comparison.
 //   build/bench/ik_bench            (Google Benchmark; items_per_second = frames/s)
+//   build/bench/ik_bench --benchmark_repetitions=5   (median of 5 on a noisy machine)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -45,18 +48,20 @@ void BM_IkWuSynthetic22Markers(benchmark::State& st) {
   for (auto _ : st) {
     st.PauseTiming();
     multibody::IkOptions opt;
+    opt.gauss_newton_predictor = st.range(0) != 0;
     multibody::InverseKinematics ik(sys, names, opt);
     st.ResumeTiming();
     for (size_t f = 0; f < frames.size(); ++f) benchmark::DoNotOptimize(ik.SolveFrame(f / 100.0, frames[f]));
   }
   st.SetItemsProcessed(st.iterations() * frames.size());
 }
-BENCHMARK(BM_IkWuSynthetic22Markers)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IkWuSynthetic22Markers)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_IkBonePinTrial(benchmark::State& st) {
   multibody::SkeletonSystem sys(multibody::ReadOsim(kData + "subject1_abdbonepin.osim", false));
   const auto trial = mocap::ReadTrc(kData + "abdbonepin_every5th.trc");
-  const auto opt = multibody::ReadIkSetup(kData + "setup_ik_abdbonepin.xml");
+  auto opt = multibody::ReadIkSetup(kData + "setup_ik_abdbonepin.xml");
+  opt.gauss_newton_predictor = st.range(0) != 0;
   for (auto _ : st) {
     st.PauseTiming();
     multibody::InverseKinematics ik(sys, trial.names, opt);
@@ -66,7 +71,7 @@ void BM_IkBonePinTrial(benchmark::State& st) {
   }
   st.SetItemsProcessed(st.iterations() * trial.NumFrames());
 }
-BENCHMARK(BM_IkBonePinTrial)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IkBonePinTrial)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

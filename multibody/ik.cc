@@ -15,6 +15,27 @@ namespace cosim::multibody {
 // `free` first and re-solved with `bounded` only if a clamped coordinate left its range.
 struct InverseKinematics::Impl {
   const SkeletonSystem& sys;
+  // Gauss-Newton predictor (see GaussNewtonPredict): stations whose ground positions enter
+  // the objective, in order: the used markers (observation order), then both points of
+  // every point constraint.
+  bool predictor = true;
+  double accuracy = 1e-5;
+  double constraint_weight = 1e4;  // finite penalty weight of the predictor objective
+  SimTK::Array_<SimTK::MobilizedBodyIndex> st_body;
+  SimTK::Array_<SimTK::Vec3> st_point;
+  std::vector<double> obs_weight;      // per observation
+  std::vector<SimTK::QIndex> free_q;   // unlocked q's of the state
+  int n_constraints = 0;
+  SimTK::Matrix_<SimTK::SpatialVec> jsys;  // system Jacobian (bodies x nu)
+  SimTK::Vector unit_q, ninv_col;
+  Eigen::MatrixXd ninv;                // NInv restricted to the free q's (nu x n_free)
+  Eigen::MatrixXd js_e;                // station Jacobian d p / d u (3 n_st x nu) [m]
+  Eigen::MatrixXd jq;                  // d p / d q_free (3 n_st x n_free)
+  Eigen::VectorXd res;                 // station residuals (markers: model - observed; constraints: p1 - p2)
+  Eigen::MatrixXd hess;
+  Eigen::MatrixXd damped, jc;
+  Eigen::VectorXd grad, step, q_try;
+  int predictor_iterations = 0;        // of the last frame (diagnostics)
   SimTK::Assembler free_asm, bounded_asm;
   SimTK::Markers* free_markers = nullptr;     // owned by free_asm
   SimTK::Markers* bounded_markers = nullptr;  // owned by bounded_asm
@@ -26,6 +47,141 @@ struct InverseKinematics::Impl {
   bool first = true;
   explicit Impl(const SkeletonSystem& s)
       : sys(s), free_asm(*s.internals().system), bounded_asm(*s.internals().system) {}
+  // Objective of the Assembler's Markers goal (weight 1) plus the point-constraint penalty
+  // (constraint_weight * |p1 - p2|^2 / 2) at the state's q's; fills `res`. Realizes
+  // Position. [m^2]
+  double Objective(SimTK::State& st) {
+    sys.internals().system->realize(st, SimTK::Stage::Position);
+    const SimTK::SimbodyMatterSubsystem& matter = *sys.internals().matter;
+    const int n_obs = static_cast<int>(obs_weight.size());
+    double wsum = 0, fm = 0, fc = 0;
+    res.resize(3 * (n_obs + n_constraints));
+    auto position = [&](int k) {
+      const SimTK::Vec3 p = matter.getMobilizedBody(st_body[k]).findStationLocationInGround(st, st_point[k]);
+      return Eigen::Vector3d(p[0], p[1], p[2]);
+    };
+    for (int o = 0; o < n_obs; ++o) {
+      if (!obs[o].isFinite()) {
+        res.segment<3>(3 * o).setZero();
+        continue;
+      }
+      res.segment<3>(3 * o) = position(o) - Eigen::Vector3d(obs[o][0], obs[o][1], obs[o][2]);
+      fm += obs_weight[o] * res.segment<3>(3 * o).squaredNorm();
+      wsum += obs_weight[o];
+    }
+    for (int c = 0; c < n_constraints; ++c) {
+      const int k1 = n_obs + 2 * c;
+      res.segment<3>(3 * (n_obs + c)) = position(k1) - position(k1 + 1);
+      fc += res.segment<3>(3 * (n_obs + c)).squaredNorm();
+    }
+    return 0.5 * fm / wsum + 0.5 * constraint_weight * fc;
+  }
+  // Levenberg-Marquardt (Gauss-Newton with adaptive diagonal damping and a 0.5 rad|m step
+  // cap) on exactly the objective the free Assembler minimizes, from the state's q's. Stops
+  // when the Assembler's own L-BFGS convergence test (|g_i| max(1,|q_i|) / max(0.1, f) <=
+  // accuracy, g = df/dq) holds with a factor 2 to spare, so that the Assembler then accepts
+  // the point after one evaluation; not tighter, so that nearly flat directions (e.g. near
+  // gimbal lock) are not chased far. Leaves the best point found in `st`. Returns whether
+  // it converged.
+  bool GaussNewtonPredict(SimTK::State& st) {
+    const SimTK::SimbodyMatterSubsystem& matter = *sys.internals().matter;
+    const int n_obs = static_cast<int>(obs_weight.size());
+    const int nf = static_cast<int>(free_q.size());
+    const int nu = st.getNU();
+    double f = Objective(st);
+    double lambda = 1e-6;
+    predictor_iterations = 0;
+    bool fresh = true;  // Jacobian must be recomputed at the current point
+    for (int eval = 0; eval < 30; ++eval) {
+      if (fresh) {
+        // Jacobian of the station positions w.r.t. the free q's: JS * NInv, with the station
+        // Jacobian JS from the system Jacobian (one pass per mobility instead of three per
+        // station in calcStationJacobian): dp/du = dv_B/du + dw_B/du x (p - o_B).
+        matter.calcSystemJacobian(st, jsys);
+        js_e.resize(3 * static_cast<Eigen::Index>(st_body.size()), nu);
+        for (int k = 0; k < static_cast<int>(st_body.size()); ++k) {
+          const SimTK::MobilizedBody& mb = matter.getMobilizedBody(st_body[k]);
+          const SimTK::Vec3 r = mb.getBodyRotation(st) * st_point[k];  // [m], in ground
+          for (int u = 0; u < nu; ++u) {
+            const SimTK::SpatialVec& V = jsys(st_body[k], u);
+            const SimTK::Vec3 v = V[1] + V[0] % r;
+            for (int d = 0; d < 3; ++d) js_e(3 * k + d, u) = v[d];
+          }
+        }
+        unit_q.resize(st.getNQ());
+        unit_q = 0;
+        ninv.resize(nu, nf);
+        for (int j = 0; j < nf; ++j) {
+          unit_q[free_q[j]] = 1;
+          matter.multiplyByNInv(st, false, unit_q, ninv_col);
+          unit_q[free_q[j]] = 0;
+          for (int u = 0; u < nu; ++u) ninv(u, j) = ninv_col[u];
+        }
+        jq.noalias() = js_e * ninv;
+        double wsum = 0;
+        for (int o = 0; o < n_obs; ++o)
+          if (obs[o].isFinite()) wsum += obs_weight[o];
+        hess.setZero(nf, nf);
+        grad.setZero(nf);
+        for (int o = 0; o < n_obs; ++o) {
+          if (!obs[o].isFinite()) continue;
+          const auto J = jq.middleRows<3>(3 * o);
+          const double w = obs_weight[o] / wsum;
+          hess.noalias() += w * J.transpose() * J;
+          grad.noalias() += w * J.transpose() * res.segment<3>(3 * o);
+        }
+        for (int c = 0; c < n_constraints; ++c) {
+          const int k1 = n_obs + 2 * c;
+          jc = jq.middleRows<3>(3 * k1) - jq.middleRows<3>(3 * k1 + 3);
+          hess.noalias() += constraint_weight * jc.transpose() * jc;
+          grad.noalias() += constraint_weight * jc.transpose() * res.segment<3>(3 * (n_obs + c));
+        }
+        // Convergence test of Simbody's L-BFGS.
+        const double fscale = 1.0 / std::max(0.1, std::abs(f));
+        bool converged = true;
+        for (int j = 0; j < nf && converged; ++j)
+          if (std::abs(grad[j]) * fscale * std::max(1.0, std::abs(st.getQ()[free_q[j]])) > 0.5 * accuracy)
+            converged = false;
+        if (converged) return true;
+        q_try.resize(nf);
+        for (int j = 0; j < nf; ++j) q_try[j] = st.getQ()[free_q[j]];
+        fresh = false;
+      }
+      damped = hess;
+      const double floor = 1e-12 * std::max(hess.diagonal().maxCoeff(), 1e-300);
+      for (int j = 0; j < nf; ++j) damped(j, j) += lambda * std::max(hess(j, j), floor) + floor;
+      step = damped.ldlt().solve(-grad);
+      if (!step.allFinite()) return false;
+      const double largest = step.cwiseAbs().maxCoeff();
+      if (largest > 0.5) step *= 0.5 / largest;  // [rad | m]
+      for (int j = 0; j < nf; ++j) st.updQ()[free_q[j]] = q_try[j] + step[j];
+      const double f_new = Objective(st);
+      if (f_new < f) {
+        f = f_new;
+        lambda = std::max(lambda * 0.1, 1e-9);
+        fresh = true;
+        ++predictor_iterations;
+      } else {
+        lambda *= 10;
+        if (lambda > 1e6) break;
+      }
+    }
+    // Not converged: leave the best point found.
+    for (int j = 0; j < nf; ++j) st.updQ()[free_q[j]] = q_try[j];
+    Objective(st);
+    return false;
+  }
+  void ClampToRanges(SimTK::State& st) const {
+    const SystemInternals& in = sys.internals();
+    for (int i = 0; i < sys.NumCoordinates(); ++i) {
+      const Coordinate& c = sys.coordinate(i);
+      if (!c.clamped || c.locked) continue;
+      const auto& mb = in.matter->getMobilizedBody(in.coords[i].mobod);
+      const double v = mb.getOneQ(st, in.coords[i].q);
+      mb.setOneQ(st, in.coords[i].q, std::min(std::max(v, c.range_min), c.range_max));
+    }
+    in.system->realize(st, SimTK::Stage::Position);
+  }
   bool InRange(const SimTK::State& st) const {
     const SystemInternals& in = sys.internals();
     for (int i = 0; i < sys.NumCoordinates(); ++i) {
@@ -63,7 +219,18 @@ InverseKinematics::InverseKinematics(const SkeletonSystem& system,
     order.push_back(mk.name);
     im.obs_trial_index.push_back(t);
     im.obs_model_index.push_back(k);
+    im.obs_weight.push_back(w);
+    im.st_body.push_back(mb);
+    im.st_point.push_back(ToVec3(mk.location));
     used_names_.push_back(mk.name);
+  }
+  for (const PointConstraint& pc : model.point_constraints) {
+    const int b1 = model.BodyIndex(pc.body_1), b2 = model.BodyIndex(pc.body_2);
+    im.st_body.push_back(b1 < 0 ? SimTK::GroundIndex : in.body_mobod[b1]);
+    im.st_point.push_back(ToVec3(pc.location_1));
+    im.st_body.push_back(b2 < 0 ? SimTK::GroundIndex : in.body_mobod[b2]);
+    im.st_point.push_back(ToVec3(pc.location_2));
+    ++im.n_constraints;
   }
   if (im.obs_trial_index.size() < 3) {
     delete im.free_markers;
@@ -100,6 +267,21 @@ InverseKinematics::InverseKinematics(const SkeletonSystem& system,
     }
   }
   in.SetCoordinates(im.state, q0);
+  // The predictor works on the coordinates' q's; every q in use must be a coordinate (true
+  // for all joints SkeletonSystem builds; the state may hold unused q slots, e.g. the 4th of
+  // an Euler-angle Ellipsoid mobilizer) and the constraints must be a finite penalty.
+  int q_in_use = 0;
+  for (int b = 0; b < in.matter->getNumBodies(); ++b)
+    q_in_use += in.matter->getMobilizedBody(SimTK::MobilizedBodyIndex(b)).getNumQ(im.state);
+  im.accuracy = options.accuracy;
+  im.constraint_weight = options.constraint_weight;
+  im.predictor = options.gauss_newton_predictor && std::isfinite(options.constraint_weight) &&
+                 q_in_use == system.NumCoordinates();
+  for (int i = 0; i < system.NumCoordinates(); ++i) {
+    if (system.coordinate(i).locked) continue;
+    const auto& ref = in.coords[i];
+    im.free_q.push_back(SimTK::QIndex(in.matter->getMobilizedBody(ref.mobod).getFirstQIndex(im.state) + ref.q));
+  }
   im.obs.assign(im.obs_trial_index.size(), SimTK::Vec3(SimTK::NaN));
 }
 
@@ -127,7 +309,6 @@ Eigen::VectorXd InverseKinematics::SolveFrame(double time, const std::vector<Eig
   im.free_markers->moveAllObservations(im.obs);
   last_warning_.clear();
   im.state.updTime() = time;
-  const SimTK::State previous = im.state;
   auto run = [&](SimTK::Assembler& a, bool fresh) {
     try {
       if (fresh) {
@@ -142,14 +323,35 @@ Eigen::VectorXd InverseKinematics::SolveFrame(double time, const std::vector<Eig
                       std::string(e.what()).substr(0, 200) + ")";
     }
     a.updateFromInternalState(im.state);
+    last_gradient_evals_ += a.getNumGoalGradientEvals();
   };
-  run(im.free_asm, im.first);
+  last_gradient_evals_ = 0;
+  im.free_asm.resetStats();
+  im.bounded_asm.resetStats();
+  if (im.predictor) {
+    // Gauss-Newton from the previous frame's solution, then the Assembler from there: it
+    // accepts the point when its own convergence test passes, else continues with L-BFGS.
+    im.GaussNewtonPredict(im.state);
+    if (im.first) {
+      run(im.free_asm, true);
+    } else {
+      // Start the (initialized) Assembler at the predicted q's. Simbody 3.7 has no public
+      // setter for the internal q's alone, and setInternalState() copies the whole State
+      // and re-initializes the optimizer (16 % of the frame time); the internal State is a
+      // non-const member, and track() starts from its q's.
+      const_cast<SimTK::State&>(im.free_asm.getInternalState()).updQ() = im.state.getQ();
+      run(im.free_asm, false);
+    }
+  } else {
+    run(im.free_asm, im.first);
+  }
   im.first = false;
   if (im.has_bounds && !im.InRange(im.state)) {
-    // Re-solve from the previous frame's (in-range) pose with the clamped ranges enforced;
-    // the free assembler continues from that result next frame.
+    // Re-solve with the clamped ranges enforced, from the free solution projected onto the
+    // ranges (feasible and usually close to the bounded optimum); the free assembler
+    // continues from that result next frame.
     im.bounded_markers->moveAllObservations(im.obs);
-    im.state = previous;
+    im.ClampToRanges(im.state);
     run(im.bounded_asm, true);
     im.free_asm.initialize(im.state);
   }

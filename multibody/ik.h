@@ -36,6 +36,13 @@ struct IkOptions {
   // default penalty 1e4 leaves violations below 1 micrometre on the bone-pin trial; the
   // violation of every frame is reported (IkResult::constraint_error).
   double constraint_weight = 1e4;
+  // Before the Assembler solves a frame, a few Gauss-Newton steps on the same objective
+  // (markers + point-constraint penalty), started from the previous frame's solution,
+  // predict the solution; the Assembler starts from that point and accepts it when its own
+  // convergence test passes (else it continues with its L-BFGS). Same optimum, several
+  // times fewer objective evaluations than L-BFGS alone on the stiff penalty. Not used with
+  // constraint_weight = Infinity. false: the Assembler alone (tracking from the previous frame).
+  bool gauss_newton_predictor = true;
   // Initial coordinates for the first frame (empty: model defaults) [rad | m].
   Eigen::VectorXd initial_coordinates;
 };
@@ -87,6 +94,9 @@ class InverseKinematics {
   // Largest point-constraint violation after the last solve [m].
   double last_constraint_error() const { return last_constraint_; }
   const std::string& last_warning() const { return last_warning_; }
+  // Objective-gradient evaluations the Assembler needed in the last frame (1: it accepted
+  // its starting point, e.g. the Gauss-Newton prediction, as converged).
+  int last_gradient_evaluations() const { return last_gradient_evals_; }
   const std::vector<std::string>& used_markers() const { return used_names_; }
 
  private:
@@ -96,6 +106,7 @@ class InverseKinematics {
   double last_rms_ = 0, last_max_ = 0, last_constraint_ = 0;
   std::string last_max_marker_, last_warning_;
   int last_observed_ = 0;
+  int last_gradient_evals_ = 0;
 };
 
 // Solves all frames of `trial` within [start_time, end_time]. Throws ModelError if fewer

@@ -76,7 +76,9 @@ double WuSyntheticRecoveryRms(double noise_sigma_per_axis) {
 }
 
 TEST(InverseKinematics, RecoversKnownWuAnglesExactlyWithoutNoise) {
-  EXPECT_LT(WuSyntheticRecoveryRms(0.0), 0.1);  // solver converges to the truth
+  // Solver converges to the truth (0.09 deg with the Assembler alone, which stops at its
+  // tolerance; < 0.001 deg with the Gauss-Newton predictor).
+  EXPECT_LT(WuSyntheticRecoveryRms(0.0), 0.01);
 }
 
 // 2 mm RMS 3-D marker noise (sigma 2/sqrt(3) mm per axis).
@@ -117,6 +119,67 @@ TEST(InverseKinematics, BonePinAbductionMatchesOpenSimResult) {
   for (double e : r.rms_error) mean_rms += e / r.rms_error.size();
   std::printf("  mean marker RMS error %.2f mm\n", mean_rms * 1e3);
   for (double e : r.constraint_error) EXPECT_LT(e, 1e-6);  // AC point constraint [m]
+}
+
+// Weighted IK objective, computed independently of the solver from forward kinematics:
+// sum_i w_i |x_i(q) - o_i|^2 / (2 sum_i w_i) + constraint_weight |p1(q) - p2(q)|^2 / 2 [m^2].
+double IkObjective(const SkeletonSystem& sys, const mocap::MarkerTrajectories& trial, int frame,
+                   const IkOptions& opt, const Eigen::VectorXd& q) {
+  const Model& m = sys.model();
+  const std::vector<Eigen::Vector3d> x = sys.MarkerPositions(q);
+  double num = 0, den = 0;
+  for (size_t t = 0; t < trial.names.size(); ++t) {
+    const int k = m.MarkerIndex(trial.names[t]);
+    const Eigen::Vector3d& o = trial.positions[frame][t];
+    if (k < 0 || !o.allFinite()) continue;
+    const auto it = opt.marker_weights.find(trial.names[t]);
+    const double w = it == opt.marker_weights.end() ? opt.default_weight : it->second;
+    num += w * (x[k] - o).squaredNorm();
+    den += w;
+  }
+  const std::vector<Eigen::Isometry3d> X = sys.BodyPoses(q);
+  double c = 0;
+  for (const PointConstraint& pc : m.point_constraints)
+    c += (X[m.BodyIndex(pc.body_1)] * pc.location_1 - X[m.BodyIndex(pc.body_2)] * pc.location_2).squaredNorm();
+  return 0.5 * num / den + 0.5 * opt.constraint_weight * c;
+}
+
+// The Gauss-Newton predictor minimizes the Assembler's own objective: on the bone-pin trial
+// (stiff point-constraint penalty) the Assembler accepts the predicted point without
+// iterating (one gradient evaluation) in every frame, and the objective there is never
+// larger than where the Assembler alone stops (it stops at its convergence tolerance, which
+// on this trial leaves ~0.1 deg in weakly observed coordinates).
+TEST(InverseKinematics, GaussNewtonPredictionIsAcceptedByTheAssemblerAndIsNoWorse) {
+  SkeletonSystem sys(ReadOsim(kData + "subject1_abdbonepin.osim", false));
+  mocap::MarkerTrajectories trial = mocap::ReadTrc(kData + "abdbonepin_every5th.trc");
+  const int frames = 120;  // the first 6 s (the Assembler alone takes ~3 ms per frame)
+  IkOptions opt = ReadIkSetup(kData + "setup_ik_abdbonepin.xml");
+  InverseKinematics with(sys, trial.names, opt);
+  IkOptions alone = opt;
+  alone.gauss_newton_predictor = false;
+  InverseKinematics without(sys, trial.names, alone);
+  double worst = 0, worst_rel = -1, total_without = 0;
+  std::string worst_name;
+  int accepted = 0;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::VectorXd a = with.SolveFrame(trial.time_s[f], trial.positions[f]);
+    accepted += with.last_gradient_evaluations() == 1;
+    const Eigen::VectorXd b = without.SolveFrame(trial.time_s[f], trial.positions[f]);
+    total_without += without.last_gradient_evaluations();
+    for (int i = 0; i < sys.NumCoordinates(); ++i)
+      if (sys.coordinate(i).rotational && std::abs(a[i] - b[i]) * kDeg > worst) {
+        worst = std::abs(a[i] - b[i]) * kDeg;
+        worst_name = sys.coordinate_names()[i];
+      }
+    const double fa = IkObjective(sys, trial, f, opt, a), fb = IkObjective(sys, trial, f, opt, b);
+    worst_rel = std::max(worst_rel, (fa - fb) / fb);
+    EXPECT_LE(fa, fb * (1 + 1e-9)) << "frame " << f;
+  }
+  std::printf("  predictor accepted at once in %d of %d frames; Assembler alone: %.1f gradient evaluations/frame\n",
+              accepted, frames, total_without / frames);
+  std::printf("  largest coordinate difference %.4f deg (%s); objective change (with - alone)/alone at most %.3g\n",
+              worst, worst_name.c_str(), worst_rel);
+  EXPECT_EQ(accepted, frames);
 }
 
 // Truth outside a clamped coordinate's range (elbow hyper-extended): the result stays in
