@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "multibody/marker_filter.h"
 #include "multibody/system_internal.h"
 
 namespace cosim::multibody {
@@ -383,8 +384,14 @@ Eigen::VectorXd InverseKinematics::SolveFrame(double time, const std::vector<Eig
   return in.GetCoordinates(im.state);
 }
 
-IkResult SolveIk(const SkeletonSystem& system, const mocap::MarkerTrajectories& trial,
+IkResult SolveIk(const SkeletonSystem& system, const mocap::MarkerTrajectories& input,
                  const IkOptions& options) {
+  if (!(options.marker_lowpass_hz >= 0))
+    throw ModelError("inverse kinematics: marker low-pass cut-off must be >= 0 Hz (0 = off), got " +
+                     std::to_string(options.marker_lowpass_hz));
+  mocap::MarkerTrajectories filtered;
+  if (options.marker_lowpass_hz > 0) filtered = LowPassMarkers(input, options.marker_lowpass_hz);
+  const mocap::MarkerTrajectories& trial = options.marker_lowpass_hz > 0 ? filtered : input;
   InverseKinematics ik(system, trial.names, options);
   IkResult r;
   r.coordinate_names = system.coordinate_names();

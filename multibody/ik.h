@@ -43,6 +43,11 @@ struct IkOptions {
   // times fewer objective evaluations than L-BFGS alone on the stiff penalty. Not used with
   // constraint_weight = Infinity. false: the Assembler alone (tracking from the previous frame).
   bool gauss_newton_predictor = true;
+  // Zero-phase low-pass of the marker trajectories before IK (SolveIk only; see
+  // multibody/marker_filter.h: 2nd-order Butterworth forward and backward, gain 1/2 at the
+  // cut-off) [Hz]; 0 = off (default). Typical: 6 Hz. It trades marker noise for attenuation of
+  // motion above the cut-off: choose it well above the motion's bandwidth.
+  double marker_lowpass_hz = 0.0;
   // Initial coordinates for the first frame (empty: model defaults) [rad | m].
   Eigen::VectorXd initial_coordinates;
 };
@@ -109,7 +114,8 @@ class InverseKinematics {
   int last_gradient_evals_ = 0;
 };
 
-// Solves all frames of `trial` within [start_time, end_time]. Throws ModelError if fewer
+// Solves all frames of `trial` within [start_time, end_time] (the whole trial low-passed
+// first if options.marker_lowpass_hz > 0). Throws ModelError if fewer
 // than 3 trial markers correspond to weighted model markers, or no frame is in range.
 IkResult SolveIk(const SkeletonSystem& system, const mocap::MarkerTrajectories& trial,
                  const IkOptions& options);
