@@ -10,10 +10,11 @@
 
 namespace cosim::multibody {
 
-// Two assemblers on the same markers: `free` ignores coordinate ranges (BFGS, converges to
+// Two assemblers on the same markers: `free` ignores coordinate ranges (L-BFGS, converges to
 // the requested accuracy); `bounded` restricts clamped coordinates to their ranges (Simbody
-// then uses a bound-constrained optimizer that stops earlier). A frame is solved with
-// `free` first and re-solved with `bounded` only if a clamped coordinate left its range.
+// then uses a bound-constrained optimizer that stops earlier). A frame is predicted by
+// GaussNewtonPredict (same objective as `free`), solved with `free` from there, and
+// re-solved with `bounded` only if a clamped coordinate left its range.
 struct InverseKinematics::Impl {
   const SkeletonSystem& sys;
   // Gauss-Newton predictor (see GaussNewtonPredict): stations whose ground positions enter
@@ -152,7 +153,7 @@ struct InverseKinematics::Impl {
       const double floor = 1e-12 * std::max(hess.diagonal().maxCoeff(), 1e-300);
       for (int j = 0; j < nf; ++j) damped(j, j) += lambda * std::max(hess(j, j), floor) + floor;
       step = damped.ldlt().solve(-grad);
-      if (!step.allFinite()) return false;
+      if (!step.allFinite()) break;
       const double largest = step.cwiseAbs().maxCoeff();
       if (largest > 0.5) step *= 0.5 / largest;  // [rad | m]
       for (int j = 0; j < nf; ++j) st.updQ()[free_q[j]] = q_try[j] + step[j];
@@ -167,9 +168,12 @@ struct InverseKinematics::Impl {
         if (lambda > 1e6) break;
       }
     }
-    // Not converged: leave the best point found.
-    for (int j = 0; j < nf; ++j) st.updQ()[free_q[j]] = q_try[j];
-    Objective(st);
+    // Not converged: leave the best point found (the last accepted one; st may hold a
+    // rejected trial point).
+    if (!fresh) {
+      for (int j = 0; j < nf; ++j) st.updQ()[free_q[j]] = q_try[j];
+      Objective(st);
+    }
     return false;
   }
   void ClampToRanges(SimTK::State& st) const {

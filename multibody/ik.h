@@ -2,10 +2,12 @@
 // assembly condition (weighted least squares of model-marker to observed-marker distances).
 //
 // Per frame: markers whose observation is NaN are skipped (weight 0 that frame); the solve is
-// warm-started from the previous frame (Assembler::track); locked coordinates are held at
+// warm-started from the previous frame (a Gauss-Newton prediction on the same objective, then
+// Assembler::track; see IkOptions::gauss_newton_predictor); locked coordinates are held at
 // their default values; clamped coordinates are restricted to their ranges (OpenSim
 // semantics); model constraints (PointConstraint) are enforced by a stiff penalty (see
-// IkOptions::constraint_weight) or exactly.
+// IkOptions::constraint_weight) or exactly. SolveIk can low-pass the markers first
+// (IkOptions::marker_lowpass_hz).
 // Units: positions [m], time [s], coordinates [rad | m].
 #pragma once
 
@@ -32,16 +34,18 @@ struct IkOptions {
   double end_time = std::numeric_limits<double>::infinity();     // [s]
   bool restrict_clamped_to_range = true;
   // Weight of model constraints (PointConstraint) relative to the marker cost. Infinity:
-  // enforced exactly (Simbody then uses its interior-point optimizer: ~20x slower). The
+  // enforced exactly (Simbody then uses its interior-point optimizer and the predictor is
+  // off: ~20 frames/s on the bone-pin trial instead of ~5,000). The
   // default penalty 1e4 leaves violations below 1 micrometre on the bone-pin trial; the
   // violation of every frame is reported (IkResult::constraint_error).
   double constraint_weight = 1e4;
-  // Before the Assembler solves a frame, a few Gauss-Newton steps on the same objective
-  // (markers + point-constraint penalty), started from the previous frame's solution,
-  // predict the solution; the Assembler starts from that point and accepts it when its own
-  // convergence test passes (else it continues with its L-BFGS). Same optimum, several
-  // times fewer objective evaluations than L-BFGS alone on the stiff penalty. Not used with
-  // constraint_weight = Infinity. false: the Assembler alone (tracking from the previous frame).
+  // Before the Assembler solves a frame, Levenberg-Marquardt (Gauss-Newton) steps on the
+  // same objective (Markers goal + point-constraint penalty), started from the previous
+  // frame's solution, predict the solution; the Assembler starts from that point and accepts
+  // it when its own convergence test passes (else it continues with its L-BFGS). Same
+  // objective, an optimum at least as good, 5-10x the throughput (L-BFGS alone needs ~120
+  // gradient evaluations per frame on the stiff penalty). Not used with constraint_weight =
+  // Infinity. false: the Assembler alone (tracking from the previous frame).
   bool gauss_newton_predictor = true;
   // Zero-phase low-pass of the marker trajectories before IK (SolveIk only; see
   // multibody/marker_filter.h: 2nd-order Butterworth forward and backward, gain 1/2 at the
