@@ -16,6 +16,9 @@ Assembler::Assembler(const Model& model)
   const int nn = mesh.NumNodes(), ne = mesh.NumElements();
   // Node graph.
   nbr_.assign(nn, {});
+  // Every node has its diagonal block, also nodes no element uses (pilot
+  // nodes of rigid bodies), so that constraining them is well posed.
+  for (int n = 0; n < nn; ++n) nbr_[n].push_back(n);
   for (int e = 0; e < ne; ++e) {
     const auto conn = mesh.Element(e);
     for (int a : conn)
