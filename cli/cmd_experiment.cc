@@ -1,7 +1,7 @@
 // `cosim experiment`: the study's simple-muscle experiments (experiments/ module).
 //   cosim experiment force-length --out DIR [--coarse] [--force N | --tau-max MPa]
 //   cosim experiment calibrate --force N --area MM2
-//   cosim experiment transverse --out DIR      (not implemented yet: exits 1)
+//   cosim experiment transverse --out DIR [--coarse] [--force N | --tau-max MPa]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,10 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "experiments/force_length.h"
 #include "experiments/muscle_geometry.h"
+#include "experiments/transverse.h"
 
 namespace cosim::cli {
 namespace {
@@ -20,7 +22,8 @@ namespace {
 const char* kUsage = R"(usage:
   cosim experiment force-length --out DIR [--coarse] [--force N | --tau-max MPA]
   cosim experiment calibrate --force N --area MM2
-  cosim experiment transverse --out DIR
+  cosim experiment transverse --out DIR [--coarse] [--force N | --tau-max MPA]
+                              [--loads 6,12,18,24]
 
 force-length: fusiform muscle (quarter model, symmetry planes x = 0 and y = 0,
   tendon ends clamped) stretched to 0.5 ... 1.5 of its rest length (21 points),
@@ -29,17 +32,25 @@ force-length: fusiform muscle (quarter model, symmetry planes x = 0 and y = 0,
   ends against the closed form [tau(lambda)/lambda]/tau(1).
   Writes DIR/force_length_spindle.csv/.svg, DIR/force_length_cylinder.csv/.svg,
   DIR/summary.txt.
-  --tau-max MPA  active stress scale (default 0.1 MPa; see examples/README.md for
-                 why not the calibrated ~0.33 MPa)
+  Activation is dynamic at each length and settles to the isometric equilibrium
+  (see examples/README.md: quasi-statically the calibrated muscle loses stability).
+  --tau-max MPA  active stress scale (default: calibrated for --force)
   --force N      calibrate tau_max for this force on the belly cross-section
-                 (e.g. 410.7, SUPSP of the Wu model)
+                 (default 410.7 N, SUPSP of the Wu model)
   --coarse       coarse meshes (fast, for checks)
 
 calibrate: tau_max [MPa] = F / A / g(1) with g(1) = tau/tau_max of the study's GWM
   law at full activation and stretch 1 (homogeneous bundle of reference area A).
 
-transverse: transverse loading with a rigid cylinder indenter (after Siebert et al.);
-  not implemented yet: exits with an error.
+transverse: transverse loading after Siebert et al. Half spindle (symmetry plane
+  x = 0), both ends clamped at the rest length; a rigid cylinder (radius 10 mm,
+  axis along x) presses on the belly with 6, 12, 18, 24 % of F_iso (F_iso = the
+  fully activated, unloaded muscle); with the load held the muscle is fully
+  activated; dF = (F_loaded - F_iso)/F_iso and the indenter lift are reported.
+  tau_max: calibrated for --force N (default SUPSP 410.7 N) on the belly section,
+  or --tau-max. Writes DIR/transverse.csv, DIR/transverse_dF.svg,
+  DIR/transverse_lift.svg, DIR/summary.txt.
+  --loads P,...  indenter loads in % of F_iso (default 6,12,18,24)
 )";
 
 double ParseNumber(const std::string& opt, const std::string& v) {
@@ -56,10 +67,6 @@ double ParseNumber(const std::string& opt, const std::string& v) {
 }
 
 constexpr double kSupspForce = 410.7;  // Wu model SUPSP max isometric force [N]
-// With the study's soft matrix (3 mu0 = 0.156 MPa) an active stress of ~0.3 MPa
-// makes the clamped spindle lose stiffness (Newton fails near 60-70 % activation
-// at L0, see examples/README.md); 0.1 MPa keeps the whole sweep solvable.
-constexpr double kDefaultTauMax = 0.1;  // [MPa]
 
 struct Options {
   std::string out;
@@ -67,6 +74,7 @@ struct Options {
   double force = -1;
   double tau_max = -1;
   double area = -1;
+  std::vector<double> loads;  // transverse: load fractions of F_iso
 };
 
 Options Parse(const Args& args, size_t first) {
@@ -82,6 +90,11 @@ Options Parse(const Args& args, size_t first) {
     else if (a == "--force") o.force = ParseNumber(a, value());
     else if (a == "--tau-max") o.tau_max = ParseNumber(a, value());
     else if (a == "--area") o.area = ParseNumber(a, value());
+    else if (a == "--loads") {
+      std::stringstream list(value());
+      std::string item;
+      while (std::getline(list, item, ',')) o.loads.push_back(ParseNumber(a, item) / 100.0);
+    }
     else throw std::invalid_argument("unknown option '" + a + "'");
   }
   return o;
@@ -114,16 +127,12 @@ int ForceLength(const Options& o) {
   else g.n_cross = 3, g.n_belly = 12;
   const double area = experiments::SpindleBellyArea(g);
   const double calibrated = experiments::CalibrateTauMax(o.force > 0 ? o.force : kSupspForce, area);
-  // Default 0.1 MPa, not the calibrated value: see kDefaultTauMax.
-  const double tau_max = o.tau_max > 0 ? o.tau_max : o.force > 0 ? calibrated : kDefaultTauMax;
+  const double tau_max = o.tau_max > 0 ? o.tau_max : calibrated;
   std::ostringstream head;
   head << "spindle: length " << g.length << " mm, tendons " << g.tendon_length << " mm (radius "
        << g.tendon_radius << " mm), belly radius " << g.belly_radius << " mm, belly area " << area
        << " mm^2 (discrete); tau_max = " << tau_max << " MPa";
-  if (o.tau_max <= 0 && o.force > 0) head << " (calibrated for " << o.force << " N)";
-  if (o.tau_max <= 0 && o.force <= 0)
-    head << " (default; the value calibrated for SUPSP " << kSupspForce << " N would be " << calibrated
-         << " MPa, with which the clamped spindle loses stability before full activation)";
+  if (o.tau_max <= 0) head << " (calibrated for " << (o.force > 0 ? o.force : kSupspForce) << " N)";
   head << "\n";
   std::printf("%s", head.str().c_str());
   std::fflush(stdout);
@@ -162,6 +171,62 @@ int ForceLength(const Options& o) {
   return 0;
 }
 
+int Transverse(const Options& o) {
+  if (o.out.empty()) throw std::invalid_argument("transverse needs --out DIR");
+  std::filesystem::create_directories(o.out);
+  experiments::TransverseSetup ts;
+  if (o.coarse) ts.geometry.n_cross = 2, ts.geometry.n_belly = 8;
+  else ts.geometry.n_cross = 3, ts.geometry.n_belly = 12;
+  const double area = experiments::SpindleBellyArea(ts.geometry);
+  if (!o.loads.empty()) ts.load_fractions = o.loads;
+  ts.tau_max = o.tau_max > 0 ? o.tau_max
+                             : experiments::CalibrateTauMax(o.force > 0 ? o.force : kSupspForce, area);
+  std::ostringstream head;
+  head << "transverse loading: half spindle, length " << ts.geometry.length << " mm, belly radius "
+       << ts.geometry.belly_radius << " mm, indenter radius " << ts.indenter_radius
+       << " mm; tau_max = " << ts.tau_max << " MPa";
+  if (o.tau_max <= 0) head << " (calibrated for " << (o.force > 0 ? o.force : kSupspForce) << " N on "
+                           << area << " mm^2)";
+  head << "\n";
+  std::printf("%s", head.str().c_str());
+  std::fflush(stdout);
+  std::ostringstream progress;
+  struct Tee : std::streambuf {
+    std::ostringstream* copy;
+    int overflow(int c) override {
+      if (c != EOF) {
+        std::fputc(c, stdout);
+        copy->put(static_cast<char>(c));
+      }
+      return c;
+    }
+    int sync() override { return std::fflush(stdout); }
+  } tee;
+  tee.copy = &progress;
+  std::ostream out(&tee);
+  ts.progress = &out;
+  const experiments::TransverseResult r = experiments::RunTransverse(ts);
+  experiments::WriteTransverseCsv(o.out + "/transverse.csv", r);
+  experiments::WriteTransversePlots(o.out + "/transverse_dF.svg", o.out + "/transverse_lift.svg", r);
+  std::ostringstream s;
+  s << r.elements << " Tet10 elements, " << r.nodes << " nodes, " << r.dofs << " dofs; " << r.seconds
+    << " s wall\n  F_iso = " << r.f_iso << " N\n";
+  s << "  load/F_iso  load_N  indentation_mm  passive_N  F_loaded_N  dF_%   lift_mm\n";
+  for (const auto& p : r.points) {
+    char line[200];
+    std::snprintf(line, sizeof line, "  %9.3f %7.2f %15.3f %10.2f %11.2f %6.2f %9.3f\n", p.load_fraction,
+                  p.load, p.indentation, p.passive_force, p.f_loaded, 100 * p.dF, p.lift);
+    s << line;
+    if (!p.note.empty()) s << "    note: " << p.note << "\n";
+  }
+  for (const std::string& n : r.notes) s << "  " << n << "\n";
+  std::printf("%s", s.str().c_str());
+  std::ofstream f(o.out + "/summary.txt");
+  f << head.str() << progress.str() << s.str();
+  if (!f) throw std::runtime_error("cannot write " + o.out + "/summary.txt");
+  return r.notes.empty() ? 0 : 1;
+}
+
 }  // namespace
 
 int ExperimentCommand(const Args& args) {
@@ -191,12 +256,7 @@ int ExperimentCommand(const Args& args) {
                 experiments::CalibrateTauMax(o.force, o.area), o.force, o.area);
     return 0;
   }
-  if (sub == "transverse") {
-    std::fprintf(stderr,
-                 "cosim experiment transverse: not implemented yet (fem/contact.h landed after the "
-                 "force-length work; the experiment also needs a force-controlled indenter)\n");
-    return 1;
-  }
+  if (sub == "transverse") return Transverse(o);
   std::fprintf(stderr, "cosim experiment: unknown sub-command '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }

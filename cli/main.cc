@@ -25,7 +25,7 @@ const Command kCommands[] = {
     {"run", "solve a problem file (.xml cosim problem or .feb FEBio)", cosim::cli::RunRun},
     {"ik", "marker inverse kinematics: model + TRC/C3D -> .mot", cosim::cli::IkCommand},
     {"scale", "scale a model from a static trial, place markers", cosim::cli::ScaleCommand},
-    {"experiment", "simple-muscle experiments: force-length, calibrate", cosim::cli::ExperimentCommand},
+    {"experiment", "simple-muscle experiments: force-length, transverse, calibrate", cosim::cli::ExperimentCommand},
     {"version", "print the version", [](const cosim::cli::Args&) {
        std::printf("cosim 0.1.0\n");
        return 0;

@@ -19,7 +19,7 @@ namespace {
 // t = 1 (lambda = 1) followed by one value per target.
 std::vector<double> RunBranch(const ForceLengthSetup& s, double activation,
                               const std::vector<double>& targets, const char* branch, int* steps,
-                              std::string* failure) {
+                              std::string* failure, std::vector<fem::State>* states = nullptr) {
   fem::Model m = s.model;
   const int n = static_cast<int>(targets.size());
   fem::LoadCurve disp{"length", {0.0, 1.0}, {0.0, 0.0}};
@@ -52,10 +52,12 @@ std::vector<double> RunBranch(const ForceLengthSetup& s, double activation,
   fem::Solver solver(m);
   fem::State state = fem::State::Zero(m);
   std::vector<double> force(n + 1, std::nan(""));
+  if (states) states->assign(n + 1, fem::State{});
   const fem::RunResult r = solver.Run(&state, [&](const fem::State& st, const fem::StepReport&) {
     const double k = std::round(st.time);
     if (std::abs(st.time - k) > 1e-9 || k < 1 || k > n + 1) return;
     force[static_cast<int>(k) - 1] = s.symmetry_factor * solver.ReactionOn(s.moving_set, st).force.z();
+    if (states) (*states)[static_cast<int>(k) - 1] = st;
   }, s.progress);
   *steps += r.steps;
   if (!r.completed) {
@@ -65,6 +67,27 @@ std::vector<double> RunBranch(const ForceLengthSetup& s, double activation,
     *failure = msg.str();
   }
   return force;
+}
+
+// The setup's model held at `stretch` (the moving end's z prescribed, constant).
+fem::Model HeldAt(const ForceLengthSetup& s, double stretch) {
+  fem::Model m = s.model;
+  const int c = static_cast<int>(m.curves.size());
+  m.curves.push_back(fem::LoadCurve{"length", {0.0, 1.0}, {1.0, 1.0}});
+  m.prescribed.push_back(fem::PrescribedBc{s.moving_set, 2, (stretch - 1.0) * s.rest_length, c, {}});
+  m.control.residual_tol = s.residual_tol;
+  return m;
+}
+
+// Total force after dynamic full activation from a passive equilibrium at `stretch`.
+double ActivatedForce(const ForceLengthSetup& s, double stretch, const fem::State& passive, int* steps,
+                      std::string* note) {
+  const fem::Model m = HeldAt(s, stretch);
+  const ActivationOutcome a =
+      ActivateDynamically(m, {}, passive, s.active_regions, 1.0, {s.moving_set}, s.activation);
+  *steps += a.steps;
+  if (!a.note.empty()) *note = a.note;
+  return s.symmetry_factor * a.reactions[0].z();
 }
 
 double Interp(const std::vector<double>& x, const std::vector<double>& y, double v, bool flat_right) {
@@ -102,10 +125,39 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
   ForceLengthResult res;
   const auto t0 = std::chrono::steady_clock::now();
   std::string why[4];
-  const std::vector<double> pd = RunBranch(setup, 0.0, down, "passive shortening", &res.steps, &why[0]);
-  const std::vector<double> pu = RunBranch(setup, 0.0, up, "passive lengthening", &res.steps, &why[1]);
-  const std::vector<double> td = RunBranch(setup, 1.0, down, "active shortening", &res.steps, &why[2]);
-  const std::vector<double> tu = RunBranch(setup, 1.0, up, "active lengthening", &res.steps, &why[3]);
+  std::vector<fem::State> sd, su;  // passive states at each target (dynamic activation)
+  const bool dyn = setup.dynamic_activation;
+  const std::vector<double> pd =
+      RunBranch(setup, 0.0, down, "passive shortening", &res.steps, &why[0], dyn ? &sd : nullptr);
+  const std::vector<double> pu =
+      RunBranch(setup, 0.0, up, "passive lengthening", &res.steps, &why[1], dyn ? &su : nullptr);
+  std::vector<double> td(down.size() + 1, std::nan("")), tu(up.size() + 1, std::nan(""));
+  if (dyn) {
+    // Each length: dynamic full activation from the passive equilibrium.
+    auto activate = [&](const std::vector<double>& targets, const std::vector<double>& passive,
+                        const std::vector<fem::State>& states, std::vector<double>* total) {
+      for (size_t k = 0; k <= targets.size(); ++k) {
+        const double l = k == 0 ? 1.0 : targets[k - 1];
+        if (k == 0 && total == &tu && std::isfinite(td[0])) {
+          (*total)[0] = td[0];
+          continue;
+        }
+        if (!std::isfinite(passive[k])) continue;  // fallback below
+        try {
+          std::string note;
+          (*total)[k] = ActivatedForce(setup, l, states[k], &res.steps, &note);
+          if (!note.empty()) res.notes.push_back("stretch " + std::to_string(l) + ": " + note);
+        } catch (const std::exception& e) {
+          res.notes.push_back("stretch " + std::to_string(l) + ": activation failed: " + e.what());
+        }
+      }
+    };
+    activate(down, pd, sd, &td);
+    activate(up, pu, su, &tu);
+  } else {
+    td = RunBranch(setup, 1.0, down, "active shortening", &res.steps, &why[2]);
+    tu = RunBranch(setup, 1.0, up, "active lengthening", &res.steps, &why[3]);
+  }
   for (const std::string& w : why)
     if (!w.empty()) res.notes.push_back(w);
   if (!std::isfinite(pu[0]) || !std::isfinite(tu[0]))
@@ -162,15 +214,17 @@ ForceLengthPoint RunIsometricPoint(const ForceLengthSetup& s, double stretch) {
   const int c_act = static_cast<int>(m.curves.size());
   m.curves.push_back(fem::LoadCurve{"activation", {0.0, 1.0, 2.0}, {0.0, 0.0, 1.0}});
   m.prescribed.push_back(fem::PrescribedBc{s.moving_set, 2, 1.0, c_disp, {}});
-  for (const std::string& region : s.active_regions)
-    m.activations.push_back(fem::RegionActivation{region, 1.0, c_act});
-  m.control.end_time = 2.0;
+  if (!s.dynamic_activation)
+    for (const std::string& region : s.active_regions)
+      m.activations.push_back(fem::RegionActivation{region, 1.0, c_act});
+  const double end = s.dynamic_activation ? 1.0 : 2.0;
+  m.control.end_time = end;
   double dt = 0.25;
   if (stretch != 1.0) dt = std::min(dt, s.max_stretch_step / std::abs(stretch - 1.0));
   m.control.dt = m.control.dt_max = dt;
   m.control.dt_min = 1e-3 * dt;
   m.control.residual_tol = s.residual_tol;
-  m.control.must_points = {1.0, 2.0};
+  m.control.must_points = {1.0, end};
   m.Validate();
   fem::Solver solver(m);
   fem::State state = fem::State::Zero(m);
@@ -187,6 +241,11 @@ ForceLengthPoint RunIsometricPoint(const ForceLengthSetup& s, double stretch) {
         << r.reason;
     throw std::runtime_error(msg.str());
   }
+  if (s.dynamic_activation) {
+    int steps = 0;
+    std::string note;
+    p.total = ActivatedForce(s, stretch, state, &steps, &note);
+  }
   p.active = p.total - p.passive;
   return p;
 }
@@ -201,6 +260,7 @@ ForceLengthSetup SpindleSetup(const SpindleGeometry& g, double tau_max) {
                    {"origin", {true, true, true}},
                    {"insertion", {true, true, false}}};
   s.rest_length = g.length;
+  s.dynamic_activation = true;
   return s;
 }
 

@@ -3,17 +3,21 @@
 // then fully activated at that length (isometric); active = total - passive,
 // normalised by the active force at lambda = 1.
 //
-// Protocol actually run (documented choice): the materials are hyperelastic
-// (passive) plus an active stress that depends only on the current fiber
-// stretch and activation, so the quasi-static equilibrium at a given length
-// and activation does not depend on the loading path (as long as it is
-// unique). Hence the sweep is run as continuation branches instead of one
-// analysis per length:
-//   passive: a = 0, the length moves from L0 to each target (1 -> 0.5 and
-//            1 -> 1.5 branches), the reaction is recorded at each target;
-//   total:   a ramps 0 -> 1 at L0, then the same two length branches at a = 1.
-// RunIsometricPoint does the literal protocol (stretch passively, then
-// activate at fixed length) for one length; the tests check that both agree.
+// Protocol actually run (documented choice):
+//   passive: a = 0, quasi-static continuation branches from L0 down to the
+//            shortest and up to the longest stretch; the reaction and the
+//            state are kept at each target length;
+//   total:   with dynamic_activation (the spindle's default) the muscle is
+//            fully activated at every length from that passive state by a
+//            dynamic ramp that settles and is polished statically
+//            (experiments/activation_protocol.h: the literal protocol, and
+//            the only one that solves the calibrated tau_max); otherwise a
+//            quasi-static continuation (a ramped 0 -> 1 at L0, then the same
+//            length branches at a = 1), valid while the material stays
+//            stable, e.g. for the homogeneous cylinder.
+// RunIsometricPoint does the literal protocol for one length from scratch
+// (the fallback when a passive branch stops early); the tests check that
+// the protocols agree where both exist.
 //
 // Units: mm, N, MPa, s.
 #pragma once
@@ -22,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/activation_protocol.h"
 #include "experiments/muscle_geometry.h"
 #include "fem/model.h"
 
@@ -69,6 +74,14 @@ struct ForceLengthSetup {
   // force reported here (>= 1 N), but above 1e-8 relative.
   double residual_tol = 1e-6;
   std::ostream* progress = nullptr;  // solver progress lines (not owned), or none
+  // Activation protocol. false: quasi-static continuation (activation ramped
+  // statically at L0, then the length branches at a = 1; fine while the
+  // active stress is small against the matrix, e.g. the homogeneous cylinder
+  // or tau_max <= 0.1 MPa). true: at every length, dynamic full activation
+  // from the passive equilibrium, settled and polished statically
+  // (experiments/activation_protocol.h) - needed for the calibrated tau_max.
+  bool dynamic_activation = false;
+  DynamicActivation activation;
 };
 
 // The default sweep: 0.5, 0.55, ..., 1.5 (21 points).

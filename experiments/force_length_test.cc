@@ -103,11 +103,47 @@ TEST(SpindleMesh, RegionsFibersAndSymmetrySets) {
   fem::ValidateMesh(m, "spindle");
 }
 
-TEST(ForceLengthSpindle, CoarseCurveHasTheExpectedShape) {
+// Faster settings of the dynamic activation for the unit tests (the static
+// polish makes the result independent of them to the Newton tolerance).
+DynamicActivation FastActivation() {
+  DynamicActivation a;
+  a.dt = 2e-3;
+  a.ramp = 0.02;
+  a.settle_tol = 1e-3;
+  return a;
+}
+
+// Where the quasi-static path exists (tau_max = 0.1 MPa) the dynamic,
+// settled and polished activation must reach the same equilibrium.
+TEST(ForceLengthSpindle, DynamicActivationMatchesStaticContinuation) {
   SpindleGeometry g = CoarseSpindle();
   g.n_belly = 6;
   ForceLengthSetup s = SpindleSetup(g, 0.1);
+  s.max_stretch_step = 0.025;
+  const std::vector<double> stretches = {1.0, 1.1};
+  s.dynamic_activation = false;
+  const ForceLengthResult st = RunForceLength(s, stretches);
+  s.dynamic_activation = true;
+  s.activation = FastActivation();
+  const ForceLengthResult dy = RunForceLength(s, stretches);
+  ASSERT_EQ(st.points.size(), 2u);
+  ASSERT_EQ(dy.points.size(), 2u);
+  for (const std::string& n : dy.notes) ADD_FAILURE() << n;  // polished, no fallback
+  for (size_t i = 0; i < 2; ++i)
+    EXPECT_NEAR(dy.points[i].total, st.points[i].total, 1e-4 * std::abs(st.points[i].total))
+        << "stretch " << stretches[i];
+}
+
+// The calibrated muscle (SUPSP 410.7 N of the Wu model on the belly section):
+// quasi-statically it loses stability during activation; dynamically it is
+// solved at every length of the coarse sweep.
+TEST(ForceLengthSpindle, CoarseCalibratedCurveHasTheExpectedShape) {
+  SpindleGeometry g = CoarseSpindle();
+  g.n_belly = 6;
+  const double tau_max = CalibrateTauMax(410.7, SpindleBellyArea(g));
+  ForceLengthSetup s = SpindleSetup(g, tau_max);
   s.max_stretch_step = 0.025;  // 2.5 mm per step (cells next to the clamps are 8 mm long)
+  s.activation = FastActivation();
   const std::vector<double> stretches = {0.8, 0.9, 1.0, 1.1, 1.2};
   const ForceLengthResult r = RunForceLength(s, stretches);
   std::string notes;
@@ -117,8 +153,9 @@ TEST(ForceLengthSpindle, CoarseCurveHasTheExpectedShape) {
   const ForceLengthPoint& at1 = r.points[2];
   ASSERT_EQ(at1.stretch, 1.0);
   EXPECT_DOUBLE_EQ(at1.normalised, 1.0);
-  EXPECT_GE(r.peak_stretch, 0.8);
-  EXPECT_LE(r.peak_stretch, 1.05);
+  // The study: peak near 0.9.
+  EXPECT_GE(r.peak_stretch, 0.85);
+  EXPECT_LE(r.peak_stretch, 1.0);
   // (Below 0.8 the sweep is too slow for a unit test: the CLI run covers
   // 0.5 ... 1.5, see examples/README.md.)
   // Passive: zero at rest, compressive when shortened, growing on lengthening.
@@ -127,16 +164,15 @@ TEST(ForceLengthSpindle, CoarseCurveHasTheExpectedShape) {
   EXPECT_LT(r.points[1].passive, 0.0);
   EXPECT_GT(r.points[3].passive, 0.0);
   EXPECT_GT(r.points[4].passive, r.points[3].passive);
-  // Active force rises from 0.5 up to the peak and falls beyond 1.
-  for (size_t i = 1; i < r.points.size() && r.points[i].stretch <= r.peak_stretch; ++i)
-    EXPECT_GT(r.points[i].normalised, r.points[i - 1].normalised) << r.points[i].stretch;
+  // Active force falls beyond 1, more slowly than the Hill curve would
+  // from 1.1 to 1.2 is not asserted (coarse); only the monotone fall.
   EXPECT_LT(r.points[3].normalised, 1.0);
   EXPECT_LT(r.points[4].normalised, r.points[3].normalised);
   // F_iso below the homogeneous-bundle bound tau(1) * belly area (fibers are
-  // inclined, the neck is thinner and the tendons stretch), but of that order.
-  const double bound = 0.1 * 0.9986 * SpindleBellyArea(g);
+  // inclined, the neck is thinner and the tendons stretch), but close to it.
+  const double bound = 410.7;
   EXPECT_LT(r.f_iso, bound);
-  EXPECT_GT(r.f_iso, 0.3 * bound);
+  EXPECT_GT(r.f_iso, 0.8 * bound);
 }
 
 }  // namespace

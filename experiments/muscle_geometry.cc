@@ -129,6 +129,51 @@ fem::Mesh MakeSpindleQuarter(const SpindleGeometry& g) {
   return fem::UpgradeToTet10(m);
 }
 
+fem::Mesh MakeSpindleHalf(const SpindleGeometry& g) {
+  g.Validate();
+  const int nz = 2 * g.n_tendon + g.n_belly;
+  const double t_frac = double(g.n_tendon) / nz;
+  auto axial = [&](double s) {
+    if (s <= t_frac) return g.tendon_length * s / t_frac;
+    if (s >= 1 - t_frac) return g.length - g.tendon_length * (1 - s) / t_frac;
+    return g.tendon_length + (g.length - 2 * g.tendon_length) * (s - t_frac) / (1 - 2 * t_frac);
+  };
+  // s0 in [0, 1] -> w = 2 s0 - 1 in [-1, 1] sweeps y from -R to R; s1 -> x
+  // (s1 = 0 is the symmetry plane x = 0). Each half y >= 0 / y <= 0 is the
+  // quarter-disk map, mirrored, so the mesh is symmetric about y = 0 up to
+  // the triangulation of the cells.
+  fem::Mesh m = fem::MakeMappedBox(2 * g.n_cross, g.n_cross, nz, [&](const Eigen::Vector3d& s) {
+    const double z = axial(s(2)), w = 2 * s(0) - 1;
+    const Eigen::Vector2d q = SpindleRadius(g, z) * QuarterDisk(s(1), std::abs(w));
+    return Eigen::Vector3d(q.x(), w < 0 ? -q.y() : q.y(), z);
+  });
+  m.region_names = {"muscle", "tendon"};
+  m.element_fiber.resize(m.NumElements());
+  for (int e = 0; e < m.NumElements(); ++e) {
+    const Eigen::Vector3d c = Centroid(m, e);
+    const bool tendon = c.z() < g.tendon_length || c.z() > g.length - g.tendon_length;
+    m.element_region[e] = tendon ? 1 : 0;
+    const double slope = SpindleRadiusSlope(g, c.z()) / SpindleRadius(g, c.z());
+    m.element_fiber[e] = Eigen::Vector3d(c.x() * slope, c.y() * slope, 1.0).normalized();
+  }
+  m.node_sets["sym_x"] = m.node_sets.at("ymin");
+  m.node_sets["origin"] = m.node_sets.at("zmin");
+  m.node_sets["insertion"] = m.node_sets.at("zmax");
+  std::vector<fem::Facet> lat = m.facet_sets["xmin"];
+  for (const char* f : {"xmax", "ymax"})
+    lat.insert(lat.end(), m.facet_sets[f].begin(), m.facet_sets[f].end());
+  m.facet_sets["lateral"] = lat;
+  std::vector<int> lat_nodes;
+  for (const char* f : {"xmin", "xmax", "ymax"})
+    lat_nodes.insert(lat_nodes.end(), m.node_sets.at(f).begin(), m.node_sets.at(f).end());
+  std::sort(lat_nodes.begin(), lat_nodes.end());
+  lat_nodes.erase(std::unique(lat_nodes.begin(), lat_nodes.end()), lat_nodes.end());
+  m.node_sets["lateral"] = lat_nodes;
+  m.facet_sets["origin"] = m.facet_sets["zmin"];
+  m.facet_sets["insertion"] = m.facet_sets["zmax"];
+  return fem::UpgradeToTet10(m);
+}
+
 fem::Mesh MakeCylinderQuarter(const CylinderGeometry& g) {
   g.Validate();
   fem::Mesh m = fem::MakeMappedBox(g.n_cross, g.n_cross, g.n_axial, [&](const Eigen::Vector3d& s) {

@@ -49,6 +49,12 @@ double SpindleRadiusSlope(const SpindleGeometry& g, double z);
 double SpindleBellyArea(const SpindleGeometry& g);
 
 fem::Mesh MakeSpindleQuarter(const SpindleGeometry& g);
+// Half spindle (x >= 0, all y) for the transverse-loading experiment: the
+// plane x = 0 is the symmetry plane that contains the axis and the
+// indentation direction (y). Node sets "sym_x", "origin", "insertion",
+// "lateral"; facet sets "lateral", "origin", "insertion". 2 n_cross cells
+// across y, n_cross across x.
+fem::Mesh MakeSpindleHalf(const SpindleGeometry& g);
 
 // Homogeneous cylinder, one region 0 "muscle", all fibers axial (0, 0, 1).
 struct CylinderGeometry {
