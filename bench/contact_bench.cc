@@ -4,10 +4,13 @@
 //     iterations per step, against the same problem without the drum;
 //  2. Hertz indentation of a nearly incompressible neo-Hookean block by a
 //     rigid sphere on graded Tet10 meshes: force against the closed form.
-// Usage: contact_bench [--quick | --hertz]
+// Usage: contact_bench [--quick | --hertz | --hertz-diagnose |
+//                      --hertz-case n L core core_len level cap penalty quad_level d steps search_radius]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "fem/contact.h"
@@ -87,44 +90,113 @@ void Strip(int n_along, int n_width, int n_thick, bool with_contact) {
   std::printf("\n");
 }
 
-void Hertz(int n, double L, double R, double d, int level, int steps) {
-  const double mu = 1.0;
-  Mesh mesh = MakeMappedBox(n, n, n, [&](const Eigen::Vector3d& s) {
-    return Eigen::Vector3d(L * s(0) * s(0), L * s(1) * s(1), -L * (1 - s(2)) * (1 - s(2)));
+// Graded 1-D coordinate on [0, 1] -> [0, L]: `core` uniform cells of size h0
+// up to `core_len`, then geometric growth to L (ratio found by bisection).
+// core == 0: the quadratic grading L s^2 of the earlier runs.
+double GradedCoordinate(double s, int n, int core, double core_len, double L) {
+  if (core <= 0) return L * s * s;
+  const double h0 = core_len / core;
+  const int m = n - core;
+  double lo = 1.0, hi = 3.0;
+  for (int it = 0; it < 200; ++it) {
+    const double r = 0.5 * (lo + hi);
+    double sum = 0, h = h0;
+    for (int j = 0; j < m; ++j) sum += (h *= r);
+    (sum > L - core_len ? hi : lo) = r;
+  }
+  const double r = 0.5 * (lo + hi);
+  const double i = s * n;
+  if (i <= core) return h0 * i;
+  double x = core_len, h = h0;
+  const int full = static_cast<int>(std::floor(i));
+  for (int j = core; j < full && j < n; ++j) x += (h *= r);
+  if (full < n) x += (i - full) * h * r;
+  return x;
+}
+
+struct HertzCase {
+  int n = 8;              // cells per side of the quarter block
+  double L = 12.0;        // block half-width and depth [mm]
+  int core = 0;           // uniform cells near the contact (0: L s^2 grading)
+  double core_len = 0.0;  // [mm]
+  int level = 5;          // icosphere subdivision level
+  double cap = 0.0;       // > 0: keep a cap of this half-angle [rad] only
+  double penalty = 100.0;
+  int quad_level = 0;
+  double d = 0.1;         // final indentation [mm]
+  int steps = 4;
+  double search_radius = 0.0;
+};
+
+// Bonded incompressible layer of thickness h (Dimitriadis et al. 2002,
+// Biophys J 82:2798, eq. for nu = 0.5, bonded): F / F_Hertz.
+double BondedLayerFactor(double a_over_h) {
+  const double x = a_over_h;
+  return 1 + 1.133 * x + 1.283 * x * x + 0.769 * x * x * x + 0.0975 * x * x * x * x;
+}
+
+void Hertz(const HertzCase& c) {
+  const double mu = 1.0, K = 1000.0 * mu, R = 10.0;
+  const double E = 9 * K * mu / (3 * K + mu), nu = (3 * K - 2 * mu) / (2 * (3 * K + mu));
+  const double Estar = E / (1 - nu * nu);
+  Mesh mesh = MakeMappedBox(c.n, c.n, c.n, [&](const Eigen::Vector3d& s) {
+    return Eigen::Vector3d(GradedCoordinate(s(0), c.n, c.core, c.core_len, c.L),
+                           GradedCoordinate(s(1), c.n, c.core, c.core_len, c.L),
+                           -GradedCoordinate(1 - s(2), c.n, c.core, c.core_len, c.L));
   });
   mesh = UpgradeToTet10(mesh);
-  Model model = MakeModel(mesh, mu, 1000.0 * mu);
+  Model model = MakeModel(mesh, mu, K);
   model.fixed.push_back(FixedBc{"zmin", {true, true, true}});
   model.fixed.push_back(FixedBc{"xmin", {true, false, false}});
   model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
-  model.control.dt = model.control.dt_max = 1.0 / steps;
+  model.control.dt = model.control.dt_max = 1.0 / c.steps;
   Contact contact(model);
-  RigidSurface sphere = MakeSphereSurface({0, 0, R}, R, level);
-  sphere.motion.translation = Eigen::Vector3d(0, 0, -d);
+  RigidSurface sphere = c.cap > 0 ? MakeSphereCapSurface({0, 0, R}, R, {0, 0, -1}, c.cap, c.level)
+                                  : MakeSphereSurface({0, 0, R}, R, c.level);
+  sphere.motion.translation = Eigen::Vector3d(0, 0, -c.d);
   sphere.motion.translation_curve = {0, 0, 0};
+  const int ntri = static_cast<int>(sphere.triangles.size());
+  double edge = 0;
+  for (const auto& t : sphere.triangles) edge += (sphere.vertices[t[1]] - sphere.vertices[t[0]]).norm();
+  edge /= ntri;
   const int s = contact.AddRigidSurface(sphere);
   ContactPairParams p;
   p.name = "hertz";
   p.slave_facet_set = "zmax";
   p.master_rigid = s;
-  p.penalty_factor = 100.0;
+  p.penalty_factor = c.penalty;
+  p.quadrature_level = c.quad_level;
+  p.search_radius = c.search_radius;
   contact.AddPair(p);
   Solver solver(model);
   solver.AddContributor(&contact);
   State state = State::Zero(model);
   const double t0 = Now();
-  std::printf("hertz n=%d L=%g R=%g (Tet10, %d nodes, sphere %d triangles):\n", n, L, R,
-              model.mesh.NumNodes(), int(sphere.triangles.size()));
+  const double h_first = GradedCoordinate(1.0 / c.n, c.n, c.core, c.core_len, c.L);
+  std::printf("hertz n=%d L=%g core %d cells over %g mm (first cell %.3f mm), Tet10 %d nodes; "
+              "sphere R=%g level %d%s: %d triangles, mean edge %.3f mm; penalty %g, quadrature "
+              "level %d; E*=%.4f MPa (nu %.5f)\n",
+              c.n, c.L, c.core, c.core_len, h_first, model.mesh.NumNodes(), R, c.level,
+              c.cap > 0 ? " cap" : "", ntri, edge, c.penalty, c.quad_level, Estar, nu);
   const RunResult r = solver.Run(&state, [&](const State& st, const StepReport& rep) {
-    const double di = d * st.time;
+    const double di = c.d * st.time;
     const double F = 4.0 * std::abs(contact.PairReports()[0].force.z());
-    const double FH = 4.0 / 3.0 * 4.0 * mu * std::sqrt(R) * std::pow(di, 1.5);
-    std::printf("  d = %.4f mm: F = %.5f N, Hertz %.5f N, ratio %.4f, a/L = %.3f, %d iterations, "
-                "%d augmentations, max penetration %.2e mm\n",
-                di, F, FH, F / FH, std::sqrt(R * di) / L, rep.iterations, rep.augmentations,
-                contact.PairReports()[0].max_penetration);
+    const double FH = 4.0 / 3.0 * Estar * std::sqrt(R) * std::pow(di, 1.5);
+    const double a = std::sqrt(R * di);
+    const double FL = FH * BondedLayerFactor(a / c.L);
+    const std::vector<double> pn = contact.NodalPressure();
+    const double pmax = *std::max_element(pn.begin(), pn.end());
+    std::printf("  d = %.4f mm: F = %.5f N, Hertz %.5f N, F/F_Hertz %.4f (error %+.2f %%), "
+                "bonded-layer Hertz %.5f N, F/F_layer %.4f, a/L = %.3f, %d iterations, max "
+                "penetration %.2e mm, max nodal pressure %.4f MPa (Hertz p0 %.4f)\n",
+                di, F, FH, F / FH, 100 * (F / FH - 1), FL, F / FL, a / c.L, rep.iterations,
+                contact.PairReports()[0].max_penetration, pmax, 1.5 * FH / (M_PI * a * a));
   });
-  std::printf("  completed %d, wall %.1f s\n", r.completed, Now() - t0);
+  std::printf("  completed %d, %d steps, %d failed attempts (cut-backs), %d Newton iterations, "
+              "wall %.1f s (assembly %.1f s incl. contact, contact search %.2f s, linear solver "
+              "%.1f s)\n",
+              r.completed, r.steps, r.failed_attempts, r.iterations, Now() - t0, r.assemble_seconds,
+              contact.search_seconds(), r.factor_seconds + r.solve_seconds + r.analyze_seconds);
 }
 
 }  // namespace
@@ -132,20 +204,81 @@ void Hertz(int n, double L, double R, double d, int level, int steps) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  if (argc > 1 && std::strcmp(argv[1], "--hertz-case") == 0) {
+    // --hertz-case n L core core_len level cap penalty quad_level d steps search_radius
+    if (argc != 13) {
+      std::fprintf(stderr, "usage: contact_bench --hertz-case n L core core_len level cap penalty "
+                           "quad_level d steps search_radius\n");
+      return 2;
+    }
+    HertzCase c;
+    c.n = std::atoi(argv[2]);
+    c.L = std::atof(argv[3]);
+    c.core = std::atoi(argv[4]);
+    c.core_len = std::atof(argv[5]);
+    c.level = std::atoi(argv[6]);
+    c.cap = std::atof(argv[7]);
+    c.penalty = std::atof(argv[8]);
+    c.quad_level = std::atoi(argv[9]);
+    c.d = std::atof(argv[10]);
+    c.steps = std::atoi(argv[11]);
+    c.search_radius = std::atof(argv[12]);
+    Hertz(c);
+    return 0;
+  }
+  // The refined Hertz case: 40 mm quarter block (a/L <= 0.025), 6 uniform
+  // Tet10 cells over the contact zone (1.25 mm) then geometric growth, the
+  // sphere tip a level-7 icosphere cap (edge 0.1 mm), slave quadrature level 1.
+  HertzCase refined;
+  refined.n = 12;
+  refined.L = 40.0;
+  refined.core = 6;
+  refined.core_len = 1.25;
+  refined.level = 7;
+  refined.cap = 0.3;
+  refined.quad_level = 1;
+  refined.search_radius = 0.5;
   if (argc > 1 && std::strcmp(argv[1], "--hertz") == 0) {
-    Hertz(8, 12.0, 10.0, 0.1, 5, 4);
-    Hertz(12, 12.0, 10.0, 0.1, 5, 4);
+    Hertz(refined);
+    HertzCase finer = refined;  // mesh convergence
+    finer.n = 16;
+    finer.core = 8;
+    Hertz(finer);
+    return 0;
+  }
+  if (argc > 1 && std::strcmp(argv[1], "--hertz-diagnose") == 0) {
+    // What made the earlier runs miss Hertz at d = 0.025 mm: the sphere
+    // tessellation (level 5, edge 0.38 mm: the flat facets lie e^2 / 8R =
+    // 1.8e-3 mm inside the sphere on average), the penalty, the block.
+    HertzCase c = refined;
+    c.level = 5;
+    c.cap = 0;
+    Hertz(c);  // coarse full sphere, same block
+    c = refined;
+    c.penalty = 1000;
+    Hertz(c);  // 10x penalty
+    HertzCase old;  // the earlier L = 12 mm, L s^2 graded block, level-5 sphere
+    old.n = 8;
+    Hertz(old);
+    old.level = 7;
+    old.cap = 0.3;
+    old.search_radius = 0.5;
+    Hertz(old);  // same block, fine cap
     return 0;
   }
   if (quick) {
     Strip(36, 2, 2, false);
     Strip(36, 2, 2, true);
-    Hertz(6, 6.0, 10.0, 0.2, 4, 2);
+    HertzCase c = refined;
+    c.n = 8;
+    c.core = 4;
+    c.d = 0.1;
+    c.steps = 2;
+    Hertz(c);
     return 0;
   }
   Strip(96, 6, 3, false);
   Strip(96, 6, 3, true);
-  Hertz(5, 8.0, 10.0, 0.2, 4, 4);
-  Hertz(8, 12.0, 10.0, 0.1, 5, 4);
+  Hertz(refined);
   return 0;
 }

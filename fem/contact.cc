@@ -203,7 +203,11 @@ RigidSurface MakePlaneSurface(const Eigen::Vector3d& center, const Eigen::Vector
   return s;
 }
 
-RigidSurface MakeSphereSurface(const Eigen::Vector3d& center, double radius, int levels) {
+namespace {
+// Icosphere; with a cap filter, triangles entirely (with a margin of two
+// edge angles) outside the cap are dropped before each subdivision.
+RigidSurface Icosphere(const Eigen::Vector3d& center, double radius, int levels,
+                       const Eigen::Vector3d* axis, double half_angle) {
   const double p = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<Eigen::Vector3d> v = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0},
                                     {0, -1, p}, {0, 1, p}, {0, -1, -p}, {0, 1, -p},
@@ -213,7 +217,17 @@ RigidSurface MakeSphereSurface(const Eigen::Vector3d& center, double radius, int
                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
                                        {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (auto& x : v) x.normalize();
+  auto outside = [&](const std::array<int, 3>& t, double margin) {
+    if (!axis) return false;
+    const double c = std::cos(std::min(M_PI, half_angle + margin));
+    for (int k : t)
+      if (v[k].dot(*axis) >= c) return false;
+    return true;
+  };
   for (int l = 0; l < levels; ++l) {
+    const double edge_angle = 1.11 / std::pow(2.0, l);  // icosahedron edge: 1.107 rad
+    f.erase(std::remove_if(f.begin(), f.end(), [&](const auto& t) { return outside(t, 2 * edge_angle); }),
+            f.end());
     std::map<std::pair<int, int>, int> mid;
     auto m = [&](int a, int b) {
       const auto key = std::minmax(a, b);
@@ -237,6 +251,36 @@ RigidSurface MakeSphereSurface(const Eigen::Vector3d& center, double radius, int
   s.name = "sphere";
   for (const auto& x : v) s.vertices.push_back(center + radius * x);
   s.triangles = f;
+  return s;
+}
+}  // namespace
+
+RigidSurface MakeSphereSurface(const Eigen::Vector3d& center, double radius, int levels) {
+  return Icosphere(center, radius, levels, nullptr, 0.0);
+}
+
+RigidSurface MakeSphereCapSurface(const Eigen::Vector3d& center, double radius,
+                                  const Eigen::Vector3d& axis, double half_angle, int levels) {
+  const Eigen::Vector3d a = axis.normalized();
+  const RigidSurface full = Icosphere(center, radius, levels, &a, half_angle);
+  const double c = std::cos(half_angle);
+  std::vector<int> id(full.vertices.size(), -1);
+  RigidSurface s;
+  s.name = "sphere_cap";
+  for (const auto& t : full.triangles) {
+    bool in = true;
+    for (int k : t) in = in && (full.vertices[k] - center).dot(a) >= c * radius * (1 - 1e-12);
+    if (!in) continue;
+    std::array<int, 3> u;
+    for (int k = 0; k < 3; ++k) {
+      if (id[t[k]] < 0) {
+        id[t[k]] = static_cast<int>(s.vertices.size());
+        s.vertices.push_back(full.vertices[t[k]]);
+      }
+      u[k] = id[t[k]];
+    }
+    s.triangles.push_back(u);
+  }
   return s;
 }
 

@@ -54,6 +54,12 @@ RigidSurface MakePlaneSurface(const Eigen::Vector3d& center, const Eigen::Vector
                               double half, int n);
 // Sphere: icosahedron subdivided `levels` times, vertices on the sphere.
 RigidSurface MakeSphereSurface(const Eigen::Vector3d& center, double radius, int levels);
+// Spherical cap: the triangles of MakeSphereSurface(center, radius, levels)
+// whose vertices all lie within `half_angle` [rad] of the direction `axis`
+// seen from the centre (an open surface; a fine indenter tip without the
+// rest of the sphere).
+RigidSurface MakeSphereCapSurface(const Eigen::Vector3d& center, double radius,
+                                  const Eigen::Vector3d& axis, double half_angle, int levels);
 // Closed-side cylinder (lateral surface only, open ends) along `axis` through
 // `center`, n_around x n_along quads, length `length` [mm].
 RigidSurface MakeCylinderSurface(const Eigen::Vector3d& center, const Eigen::Vector3d& axis,

@@ -127,6 +127,31 @@ TEST(ContactGeometry, ClosestPointFeatures) {
   }
 }
 
+// The cap generator (which drops far triangles before subdividing) gives
+// exactly the triangles of the full icosphere that lie inside the cap.
+TEST(ContactGeometry, SphereCapIsTheCroppedSphere) {
+  const Eigen::Vector3d c(1, 2, 3), axis = Eigen::Vector3d(0.2, -0.3, -1).normalized();
+  for (double angle : {0.1, 0.4, 1.5}) {
+    const RigidSurface cap = MakeSphereCapSurface(c, 2.0, axis, angle, 5);
+    const RigidSurface full = MakeSphereSurface(c, 2.0, 5);
+    std::vector<Eigen::Vector3d> want, got;
+    for (const auto& t : full.triangles) {
+      bool in = true;
+      for (int k : t) in = in && (full.vertices[k] - c).dot(axis) >= 2.0 * std::cos(angle) * (1 - 1e-12);
+      if (in) want.push_back(full.vertices[t[0]] + full.vertices[t[1]] + full.vertices[t[2]]);
+    }
+    for (const auto& t : cap.triangles) got.push_back(cap.vertices[t[0]] + cap.vertices[t[1]] + cap.vertices[t[2]]);
+    auto less = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    };
+    std::sort(want.begin(), want.end(), less);
+    std::sort(got.begin(), got.end(), less);
+    ASSERT_EQ(got.size(), want.size()) << angle;
+    EXPECT_GT(got.size(), 10u);
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_LT((got[i] - want[i]).norm(), 1e-12);
+  }
+}
+
 // Curved 6-node master facet: the closest point is the true one (dense
 // sampling of the facet), and the gap's gradient and Hessian with respect to
 // the slave point and all 6 master nodes (21 variables, including the moving
@@ -628,28 +653,54 @@ TEST(Contact, StripDraggedAroundRigidCylinderSlides) {
 }
 
 // Hertz: a rigid sphere (radius R) indents a nearly incompressible
-// neo-Hookean block; quarter model with symmetry planes x = 0 and y = 0.
-// F = 4/3 E* sqrt(R) d^1.5, E* = E / (1 - nu^2) = 4 mu for nu = 1/2.
+// neo-Hookean block; quarter model with symmetry planes x = 0 and y = 0, base
+// bonded at depth L, sides free. Half-space: F = 4/3 E* sqrt(R) d^1.5,
+// E* = E / (1 - nu^2) with E and nu from K and mu.
 struct HertzResult {
   bool completed = false;
   std::vector<double> d, force, hertz;  // per step
   int iterations = 0;
 };
 
-HertzResult HertzIndentation(int n, double L, double R, double d, int sphere_level, int steps) {
-  const double mu = 1.0;
+// 1-D grading on [0, 1] -> [0, L]: `core` uniform cells over `core_len`
+// (the contact zone), then cells growing geometrically to L.
+double GradedCoordinate(double s, int n, int core, double core_len, double L) {
+  const double h0 = core_len / core;
+  double lo = 1.0, hi = 3.0;
+  for (int it = 0; it < 200; ++it) {
+    const double r = 0.5 * (lo + hi);
+    double sum = 0, h = h0;
+    for (int j = core; j < n; ++j) sum += (h *= r);
+    (sum > L - core_len ? hi : lo) = r;
+  }
+  const double r = 0.5 * (lo + hi);
+  const double i = s * n;
+  if (i <= core) return h0 * i;
+  double x = core_len, h = h0;
+  const int full = static_cast<int>(std::floor(i));
+  for (int j = core; j < full && j < n; ++j) x += (h *= r);
+  if (full < n) x += (i - full) * h * r;
+  return x;
+}
+
+HertzResult HertzIndentation(int n, int core, double core_len, double L, double R, double d,
+                             int sphere_level, int steps) {
+  const double mu = 1.0, K = 1000.0 * mu;
+  const double E = 9 * K * mu / (3 * K + mu), nu = (3 * K - 2 * mu) / (2 * (3 * K + mu));
   Mesh mesh = MakeMappedBox(n, n, n, [&](const Eigen::Vector3d& s) {
-    // Graded towards the contact point (0, 0, 0).
-    return Eigen::Vector3d(L * s(0) * s(0), L * s(1) * s(1), -L * (1 - s(2)) * (1 - s(2)));
+    return Eigen::Vector3d(GradedCoordinate(s(0), n, core, core_len, L),
+                           GradedCoordinate(s(1), n, core, core_len, L),
+                           -GradedCoordinate(1 - s(2), n, core, core_len, L));
   });
   mesh = UpgradeToTet10(mesh);
-  Model model = MakeModel(mesh, NeoHookeanMaterial(mu, 1000.0 * mu));
+  Model model = MakeModel(mesh, NeoHookeanMaterial(mu, K));
   model.fixed.push_back(FixedBc{"zmin", {true, true, true}});
   model.fixed.push_back(FixedBc{"xmin", {true, false, false}});
   model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
   model.control.dt = model.control.dt_max = 1.0 / steps;
   Contact contact(model);
-  RigidSurface sphere = MakeSphereSurface({0, 0, R}, R, sphere_level);
+  // Only the tip of a finely tessellated sphere (facet sagitta << d).
+  RigidSurface sphere = MakeSphereCapSurface({0, 0, R}, R, {0, 0, -1}, 0.3, sphere_level);
   sphere.motion.translation = Eigen::Vector3d(0, 0, -d);
   sphere.motion.translation_curve = {0, 0, 0};
   const int s = contact.AddRigidSurface(sphere);
@@ -658,6 +709,8 @@ HertzResult HertzIndentation(int n, double L, double R, double d, int sphere_lev
   p.slave_facet_set = "zmax";
   p.master_rigid = s;
   p.penalty_factor = 100.0;
+  p.quadrature_level = 1;
+  p.search_radius = 0.5;
   contact.AddPair(p);
   Solver solver(model);
   solver.AddContributor(&contact);
@@ -667,30 +720,27 @@ HertzResult HertzIndentation(int n, double L, double R, double d, int sphere_lev
     const double di = d * st.time;
     h.d.push_back(di);
     h.force.push_back(4.0 * std::abs(contact.PairReports()[0].force.z()));  // full body
-    h.hertz.push_back(4.0 / 3.0 * 4.0 * mu * std::sqrt(R) * std::pow(di, 1.5));
+    h.hertz.push_back(4.0 / 3.0 * E / (1 - nu * nu) * std::sqrt(R) * std::pow(di, 1.5));
     h.iterations += rep.iterations;
   });
   h.completed = r.completed;
   return h;
 }
 
-// Coarse, fast version (refined figures: bench/contact_bench.cc). 5 graded
-// Tet10 cells per side of an 8 mm quarter block: at the small indentation
-// d = 0.1 mm (a = 1 mm, a/L = 0.125) the force is within 5 % of Hertz; at
-// larger d the finite block and the coarse mesh make it stiffer (+11 % at
-// d = 0.2 mm), so only the monotone, super-linear growth is checked there.
+// Coarse, fast version of bench/contact_bench --hertz (refined figures in
+// fem/CONTACT.md): 8 Tet10 cells per side, 4 uniform ones over the contact
+// zone (1.25 mm), growing to a 40 mm block (a/L <= 0.025, bonded-layer
+// stiffening < 3 %); the sphere tip is a level-7 icosphere cap (facet edge
+// 0.1 mm: the flat facets' mean inset e^2 / 8R = 1e-4 mm is 0.4 % of the
+// smallest d). Force within 5 % of Hertz at every step.
 TEST(Contact, HertzSphereIndentation) {
-  const HertzResult h = HertzIndentation(5, 8.0, 10.0, 0.2, 4, 2);
+  const HertzResult h = HertzIndentation(8, 4, 1.25, 40.0, 10.0, 0.1, 7, 2);
   ASSERT_TRUE(h.completed);
-  ASSERT_GE(h.force.size(), 2u);
-  for (size_t i = 0; i < h.force.size(); ++i)
+  ASSERT_EQ(h.force.size(), 2u);
+  for (size_t i = 0; i < h.force.size(); ++i) {
     std::printf("hertz: d %g mm, force %g N, closed form %g N, ratio %g\n", h.d[i], h.force[i],
                 h.hertz[i], h.force[i] / h.hertz[i]);
-  ASSERT_NEAR(h.d[0], 0.1, 1e-12);
-  EXPECT_NEAR(h.force[0] / h.hertz[0], 1.0, 0.05);
-  for (size_t i = 1; i < h.force.size(); ++i) {
-    const double exponent = std::log(h.force[i] / h.force[i - 1]) / std::log(h.d[i] / h.d[i - 1]);
-    EXPECT_GT(exponent, 1.0) << h.d[i];
+    EXPECT_NEAR(h.force[i] / h.hertz[i], 1.0, 0.05) << h.d[i];
   }
 }
 
