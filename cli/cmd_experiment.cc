@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "experiments/experiment_file.h"
 #include "experiments/force_length.h"
 #include "experiments/muscle_geometry.h"
 #include "experiments/transverse.h"
@@ -20,10 +21,14 @@ namespace cosim::cli {
 namespace {
 
 const char* kUsage = R"(usage:
+  cosim experiment run FILE.xml --out DIR [--force N | --tau-max MPA]
   cosim experiment force-length --out DIR [--coarse] [--force N | --tau-max MPA]
   cosim experiment calibrate --force N --area MM2
   cosim experiment transverse --out DIR [--coarse] [--force N | --tau-max MPA]
                               [--loads 6,12,18,24]
+
+run: the experiment an experiment file describes (format in experiments/experiment_file.h
+  and examples/README.md; examples/force_length/*.xml, examples/transverse/*.xml).
 
 force-length: fusiform muscle (quarter model, symmetry planes x = 0 and y = 0,
   tendon ends clamped) stretched to 0.5 ... 1.5 of its rest length (21 points),
@@ -38,6 +43,9 @@ force-length: fusiform muscle (quarter model, symmetry planes x = 0 and y = 0,
   --force N      calibrate tau_max for this force on the belly cross-section
                  (default 410.7 N, SUPSP of the Wu model)
   --coarse       coarse meshes (fast, for checks)
+
+Exit status: 0 all points converged; 3 results written but some points did not
+  converge (listed in DIR/summary.txt); 1 error; 2 bad usage.
 
 calibrate: tau_max [MPa] = F / A / g(1) with g(1) = tau/tau_max of the study's GWM
   law at full activation and stretch 1 (homogeneous bundle of reference area A).
@@ -66,7 +74,6 @@ double ParseNumber(const std::string& opt, const std::string& v) {
   return x;
 }
 
-constexpr double kSupspForce = 410.7;  // Wu model SUPSP max isometric force [N]
 
 struct Options {
   std::string out;
@@ -75,6 +82,7 @@ struct Options {
   double tau_max = -1;
   double area = -1;
   std::vector<double> loads;  // transverse: load fractions of F_iso
+  std::string file;           // run: the experiment file
 };
 
 Options Parse(const Args& args, size_t first) {
@@ -95,6 +103,7 @@ Options Parse(const Args& args, size_t first) {
       std::string item;
       while (std::getline(list, item, ',')) o.loads.push_back(ParseNumber(a, item) / 100.0);
     }
+    else if (a.rfind("--", 0) != 0 && o.file.empty()) o.file = a;
     else throw std::invalid_argument("unknown option '" + a + "'");
   }
   return o;
@@ -119,36 +128,9 @@ std::string Summary(const char* name, const experiments::ForceLengthResult& r) {
   return s.str();
 }
 
-int ForceLength(const Options& o) {
-  if (o.out.empty()) throw std::invalid_argument("force-length needs --out DIR");
-  std::filesystem::create_directories(o.out);
-  experiments::SpindleGeometry g;
-  if (o.coarse) g.n_cross = 2, g.n_belly = 8;
-  else g.n_cross = 3, g.n_belly = 12;
-  const double area = experiments::SpindleBellyArea(g);
-  const double calibrated = experiments::CalibrateTauMax(o.force > 0 ? o.force : kSupspForce, area);
-  const double tau_max = o.tau_max > 0 ? o.tau_max : calibrated;
-  std::ostringstream head;
-  head << "spindle: length " << g.length << " mm, tendons " << g.tendon_length << " mm (radius "
-       << g.tendon_radius << " mm), belly radius " << g.belly_radius << " mm, belly area " << area
-       << " mm^2 (discrete); tau_max = " << tau_max << " MPa";
-  if (o.tau_max <= 0) head << " (calibrated for " << (o.force > 0 ? o.force : kSupspForce) << " N)";
-  head << "\n";
-  std::printf("%s", head.str().c_str());
-  std::fflush(stdout);
-
-  const auto stretches = experiments::DefaultStretches();
-  const experiments::ForceLengthResult spindle =
-      experiments::RunForceLength(experiments::SpindleSetup(g, tau_max), stretches);
-  experiments::WriteForceLengthCsv(o.out + "/force_length_spindle.csv", spindle);
-  experiments::WriteForceLengthPlot(o.out + "/force_length_spindle.svg", spindle,
-                                    "Force-length, fusiform muscle (cosim FE) vs CEINMS Hill curves");
-  const std::string s1 = Summary("spindle", spindle);
-  std::printf("%s", s1.c_str());
-  std::fflush(stdout);
-
-  experiments::CylinderGeometry cg;
-  if (!o.coarse) cg.n_cross = 3, cg.n_axial = 6;
+std::string Cylinder(const Options& o, const experiments::ExperimentFile& file, double tau_max,
+                     const std::vector<double>& stretches) {
+  const experiments::CylinderGeometry& cg = file.cylinder;
   const experiments::ForceLengthSetup cs = experiments::CylinderSetup(cg, tau_max);
   const experiments::ForceLengthResult cyl = experiments::RunForceLength(cs, stretches);
   experiments::WriteForceLengthCsv(o.out + "/force_length_cylinder.csv", cyl);
@@ -165,28 +147,79 @@ int ForceLength(const Options& o) {
   }
   s2 << "  max |FE - closed form [tau(l)/l]/tau(1)| = " << worst << "\n";
   std::printf("%s", s2.str().c_str());
-  std::ofstream f(o.out + "/summary.txt");
-  f << head.str() << s1 << s2.str();
-  if (!f) throw std::runtime_error("cannot write " + o.out + "/summary.txt");
-  return 0;
+  return s2.str();
 }
 
-int Transverse(const Options& o) {
+// The experiment the command-line options describe.
+experiments::ExperimentFile FromOptions(const Options& o, const char* type) {
+  experiments::ExperimentFile f;
+  f.type = type;
+  if (o.coarse) f.spindle.n_cross = 2, f.spindle.n_belly = 8;
+  else f.spindle.n_cross = 3, f.spindle.n_belly = 12;
+  f.tau_max = o.tau_max;
+  if (o.force > 0) f.calibrate_force = o.force;
+  f.has_cylinder = f.type == std::string("force-length");
+  if (!o.coarse) f.cylinder.n_cross = 3, f.cylinder.n_axial = 6;
+  if (!o.loads.empty()) f.load_fractions = o.loads;
+  return f;
+}
+
+int ForceLength(const Options& o, const experiments::ExperimentFile& file) {
+  if (o.out.empty()) throw std::invalid_argument("force-length needs --out DIR");
+  std::filesystem::create_directories(o.out);
+  const experiments::SpindleGeometry& g = file.spindle;
+  const double area = experiments::SpindleBellyArea(g);
+  const double calibrated = experiments::CalibrateTauMax(file.calibrate_force, area);
+  const double tau_max = file.tau_max > 0 ? file.tau_max : calibrated;
+  std::ostringstream head;
+  if (!file.path.empty()) head << "experiment file: " << file.path << "\n";
+  head << "spindle: length " << g.length << " mm, tendons " << g.tendon_length << " mm (radius "
+       << g.tendon_radius << " mm), belly radius " << g.belly_radius << " mm, belly area " << area
+       << " mm^2 (discrete); tau_max = " << tau_max << " MPa";
+  if (file.tau_max <= 0) head << " (calibrated for " << file.calibrate_force << " N)";
+  head << "\n";
+  std::printf("%s", head.str().c_str());
+  std::fflush(stdout);
+
+  const auto stretches = file.stretches.empty() ? experiments::DefaultStretches() : file.stretches;
+  experiments::ForceLengthSetup setup = experiments::SpindleSetup(g, tau_max);
+  setup.max_stretch_step = file.max_stretch_step;
+  setup.activation = file.activation;
+  const experiments::ForceLengthResult spindle = experiments::RunForceLength(setup, stretches);
+  experiments::WriteForceLengthCsv(o.out + "/force_length_spindle.csv", spindle);
+  experiments::WriteForceLengthPlot(o.out + "/force_length_spindle.svg", spindle,
+                                    "Force-length, fusiform muscle (cosim FE) vs CEINMS Hill curves");
+  const std::string s1 = Summary("spindle", spindle);
+  std::printf("%s", s1.c_str());
+  std::fflush(stdout);
+  std::string s2 = "";
+  if (file.has_cylinder) s2 = Cylinder(o, file, tau_max, stretches);
+  std::ofstream f(o.out + "/summary.txt");
+  f << head.str() << s1 << s2;
+  if (!f) throw std::runtime_error("cannot write " + o.out + "/summary.txt");
+  // 3: results written, but some stretches did not converge (listed in summary.txt).
+  return spindle.failed_stretches.empty() ? 0 : 3;
+}
+
+int Transverse(const Options& o, const experiments::ExperimentFile& file) {
   if (o.out.empty()) throw std::invalid_argument("transverse needs --out DIR");
   std::filesystem::create_directories(o.out);
   experiments::TransverseSetup ts;
-  if (o.coarse) ts.geometry.n_cross = 2, ts.geometry.n_belly = 8;
-  else ts.geometry.n_cross = 3, ts.geometry.n_belly = 12;
+  ts.geometry = file.spindle;
   const double area = experiments::SpindleBellyArea(ts.geometry);
-  if (!o.loads.empty()) ts.load_fractions = o.loads;
-  ts.tau_max = o.tau_max > 0 ? o.tau_max
-                             : experiments::CalibrateTauMax(o.force > 0 ? o.force : kSupspForce, area);
+  ts.load_fractions = file.load_fractions;
+  ts.indenter_radius = file.indenter_radius;
+  ts.penalty_factor = file.penalty_factor;
+  ts.penetration_tol = file.penetration_tol;
+  ts.indent_step = file.indent_step;
+  ts.activation = file.activation;
+  ts.tau_max = file.tau_max > 0 ? file.tau_max : experiments::CalibrateTauMax(file.calibrate_force, area);
   std::ostringstream head;
+  if (!file.path.empty()) head << "experiment file: " << file.path << "\n";
   head << "transverse loading: half spindle, length " << ts.geometry.length << " mm, belly radius "
        << ts.geometry.belly_radius << " mm, indenter radius " << ts.indenter_radius
        << " mm; tau_max = " << ts.tau_max << " MPa";
-  if (o.tau_max <= 0) head << " (calibrated for " << (o.force > 0 ? o.force : kSupspForce) << " N on "
-                           << area << " mm^2)";
+  if (file.tau_max <= 0) head << " (calibrated for " << file.calibrate_force << " N on " << area << " mm^2)";
   head << "\n";
   std::printf("%s", head.str().c_str());
   std::fflush(stdout);
@@ -224,7 +257,8 @@ int Transverse(const Options& o) {
   std::ofstream f(o.out + "/summary.txt");
   f << head.str() << progress.str() << s.str();
   if (!f) throw std::runtime_error("cannot write " + o.out + "/summary.txt");
-  return r.notes.empty() ? 0 : 1;
+  // 3: results written, but some loads did not converge (listed in summary.txt).
+  return r.notes.empty() ? 0 : 3;
 }
 
 }  // namespace
@@ -242,7 +276,24 @@ int ExperimentCommand(const Args& args) {
     std::fprintf(stderr, "cosim experiment %s: %s\n%s", sub.c_str(), e.what(), kUsage);
     return 2;
   }
-  if (sub == "force-length") return ForceLength(o);
+  if (sub == "force-length") return ForceLength(o, FromOptions(o, "force-length"));
+  if (sub == "transverse") return Transverse(o, FromOptions(o, "transverse"));
+  if (sub == "run") {
+    if (o.file.empty()) {
+      std::fprintf(stderr, "cosim experiment run: needs an experiment file\n%s", kUsage);
+      return 2;
+    }
+    experiments::ExperimentFile file;
+    try {
+      file = experiments::ReadExperimentFile(o.file);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "cosim experiment run: %s\n", e.what());
+      return 2;
+    }
+    if (o.tau_max > 0) file.tau_max = o.tau_max;
+    if (o.force > 0) file.calibrate_force = o.force, file.tau_max = o.tau_max;
+    return file.type == "transverse" ? Transverse(o, file) : ForceLength(o, file);
+  }
   if (sub == "calibrate") {
     if (o.area <= 0) {
       std::fprintf(stderr, "cosim experiment calibrate: needs --area MM2 (> 0)\n");
@@ -256,7 +307,6 @@ int ExperimentCommand(const Args& args) {
                 experiments::CalibrateTauMax(o.force, o.area), o.force, o.area);
     return 0;
   }
-  if (sub == "transverse") return Transverse(o);
   std::fprintf(stderr, "cosim experiment: unknown sub-command '%s'\n%s", sub.c_str(), kUsage);
   return 2;
 }
