@@ -26,6 +26,8 @@ options:
   --rotate AX,AY,AZ       rotate the lab frame into the model frame, body-fixed X-Y-Z [deg]
                           (e.g. 90,0,0 ... for a Z-up lab and a Y-up model; -90,0,0)
   --no-clamp              do not restrict clamped coordinates to their ranges
+  --lowpass HZ            zero-phase Butterworth low-pass of the marker trajectories
+                          before IK (e.g. 6; off by default; needs uniform sampling)
   --map TRIAL=MODEL       use trial marker TRIAL as model marker MODEL (repeatable)
 Output: OpenSim .mot (rotational coordinates in degrees, translations in metres).
 )";
@@ -54,7 +56,7 @@ int IkCommand(const Args& args) {
   std::string model_path, markers_path, out_path, setup_path, errors_path;
   multibody::IkOptions opt;
   bool have_start = false, have_end = false, have_acc = false;
-  double start = 0, end = 0, acc = 0;
+  double start = 0, end = 0, acc = 0, lowpass = 0;
   std::vector<std::pair<std::string, double>> weights;
   std::vector<std::pair<std::string, std::string>> renames;
   Eigen::Vector3d rot = Eigen::Vector3d::Zero();
@@ -77,6 +79,10 @@ int IkCommand(const Args& args) {
     else if (a == "--end") { end = ParseNumber(a, value()); have_end = true; }
     else if (a == "--accuracy") { acc = ParseNumber(a, value()); have_acc = true; }
     else if (a == "--no-clamp") no_clamp = true;
+    else if (a == "--lowpass") {
+      lowpass = ParseNumber(a, value());
+      if (!(lowpass > 0)) throw std::invalid_argument("--lowpass: cut-off must be > 0 Hz");
+    }
     else if (a == "--map") {
       const std::string v = value();
       const auto eq = v.find('=');
@@ -112,6 +118,7 @@ int IkCommand(const Args& args) {
   if (have_end) opt.end_time = end;
   if (have_acc) opt.accuracy = acc;
   if (no_clamp) opt.restrict_clamped_to_range = false;
+  if (lowpass > 0) opt.marker_lowpass_hz = lowpass;
   for (const auto& [n, w] : weights) opt.marker_weights[n] = w;
   if (opt.start_time > opt.end_time) throw std::invalid_argument("--start is after --end");
 
