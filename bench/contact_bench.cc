@@ -228,13 +228,14 @@ int main(int argc, char** argv) {
   }
   // The refined Hertz case: 40 mm quarter block (a/L <= 0.025), 6 uniform
   // Tet10 cells over the contact zone (1.25 mm) then geometric growth, the
-  // sphere tip a level-7 icosphere cap (edge 0.1 mm), slave quadrature level 1.
+  // sphere tip a level-8 icosphere cap (edge 0.047 mm, mean facet inset
+  // e^2 / 8R = 3e-5 mm), slave quadrature level 1.
   HertzCase refined;
   refined.n = 12;
   refined.L = 40.0;
   refined.core = 6;
   refined.core_len = 1.25;
-  refined.level = 7;
+  refined.level = 8;
   refined.cap = 0.3;
   refined.quad_level = 1;
   refined.search_radius = 0.5;
@@ -255,6 +256,8 @@ int main(int argc, char** argv) {
     c.cap = 0;
     Hertz(c);  // coarse full sphere, same block
     c = refined;
+    c.level = 7;
+    Hertz(c);  // level-7 cap (edge 0.095 mm)
     c.penalty = 1000;
     Hertz(c);  // 10x penalty
     HertzCase old;  // the earlier L = 12 mm, L s^2 graded block, level-5 sphere
