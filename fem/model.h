@@ -91,6 +91,7 @@ struct StepControl {
   double dt_max = 0.1;        // [s]
   int max_iterations = 25;    // Newton iterations per step
   int easy_iterations = 6;    // grow dt after a step that needed at most this many
+                              // Newton iterations per augmented-Lagrangian pass
   double growth = 1.5;        // dt growth factor after easy steps
   double cutback = 0.5;       // dt factor after a failed step
   double residual_tol = 1e-8; // relative force-residual norm

@@ -391,7 +391,9 @@ RunResult Solver::Run(State* state, const Observer& observer, std::ostream* prog
         progress->flush();
       }
       if (observer) observer(*state, rep);
-      if (rep.iterations <= ctl.easy_iterations && dt_try >= dt * (1 - 1e-9))
+      // Each augmented-Lagrangian pass is a new (warm-started) Newton solve:
+      // a step is easy if it averaged at most easy_iterations per pass.
+      if (rep.iterations <= ctl.easy_iterations * (1 + rep.augmentations) && dt_try >= dt * (1 - 1e-9))
         dt = std::min(dt * ctl.growth, ctl.dt_max);
     } else {
       ++res.failed_attempts;
