@@ -84,7 +84,8 @@ struct ContactPairParams {
   double search_radius = 0.0;
   // Slave integration: a 7-point rule on each of 4^level sub-triangles of
   // every slave facet (0..4). Higher levels integrate the master's piecewise
-  // linear shape functions better on non-matching meshes.
+  // (linear or quadratic) shape functions better on non-matching meshes; the
+  // non-matching Tet10 patch test needs level >= 1 for 1 % (level 0: 2.4 %).
   int quadrature_level = 0;
   // Augmented Lagrangian: passes continue while max penetration > tolerance [mm].
   bool augmented = false;
