@@ -7,7 +7,8 @@
 # 2. Inverse kinematics of OpenSim's bone-pin shoulder abduction trial with
 #    cosim's Simbody IK, compared coordinate by coordinate with OpenSim's own
 #    IK result for the same trial.
-# 3. The study's force-length experiment (if the `experiment` command is built).
+# 3. The study's force-length experiment (coarse, calibrated tau_max).
+# 4. The study's transverse-loading experiment (coarse).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -59,12 +60,27 @@ awk '
       if(n>0){ rms=sqrt(s/n); if(c ~ /_t[xyz]$/) printf "     %-22s %.3f mm\n", c, rms*1000; else printf "     %-22s %.3f deg\n", c, rms } }
   }' "$out/ik/abdbonepin_ik.mot" $td/std_subject1_abdbonepin_IK_every5th.mot | tee -a "$summary"
 say ""
-if "$cosim" help 2>/dev/null | grep -q "^  experiment"; then
-  say "== 3. Force-length experiment of the study (coarse fusiform quarter model + homogeneous cylinder)"
-  "$cosim" experiment force-length --coarse --out "$out/force_length" > "$out/force_length.log" 2>&1 \
-    && { grep -v "note:" "$out/force_length.log" | sed -n '1,22p'; grep -E "max \|FE" "$out/force_length.log"; } \
-       | sed 's/^/   /' | tee -a "$summary" \
-    || { say "   force-length experiment failed: see $out/force_length.log"; }
-  say ""
+# Experiments: exit 0 = all points converged, 3 = results written but some
+# points did not converge (listed in the summary), anything else = failure.
+run_experiment() {  # FILE OUTDIR LOG
+  local rc=0
+  "$cosim" experiment run "$1" --out "$2" > "$3" 2>&1 || rc=$?
+  case $rc in
+    0) ;;
+    3) say "   (some points did not converge; they are listed in $2/summary.txt)" ;;
+    *) say "   experiment failed (exit $rc): see $3"; return 1 ;;
+  esac
+}
+say "== 3. Force-length experiment of the study (coarse fusiform quarter model + homogeneous cylinder)"
+if run_experiment examples/force_length/spindle_coarse.xml "$out/force_length" "$out/force_length.log"; then
+  { grep -v "note:" "$out/force_length.log" | sed -n '1,24p'; grep -E "NOT CONVERGED" "$out/force_length.log" | cut -c1-110;
+    grep -E "max \|FE" "$out/force_length.log"; } | sed 's/^/   /' | tee -a "$summary"
 fi
+say ""
+say "== 4. Transverse loading of the study (coarse half spindle, rigid cylinder indenter, 6-24 % of F_iso)"
+if run_experiment examples/transverse/transverse_coarse.xml "$out/transverse" "$out/transverse.log"; then
+  sed -n '/^[0-9]* Tet10/,$p' "$out/transverse.log" | sed 's/^/   /' | tee -a "$summary"
+  say "   (the study: about -15 % at 24 %; see examples/README.md for why cosim finds less)"
+fi
+say ""
 say "Results are in $out (summary: $summary)."
