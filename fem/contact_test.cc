@@ -220,6 +220,40 @@ TEST(ContactGeometry, CurvedFacetGapMatchesFiniteDifferences) {
   }
 }
 
+// Two curved facets meeting at a curved ridge (shared edge 0 of both): a
+// point swept across the ridge, above (convex side, where the wedge between
+// the two facets projects onto the edge curve) and below (concave side, two
+// interior projections), sees a continuous distance: no jump between
+// samples beyond the Lipschitz bound |grad g| = 1.
+TEST(ContactGeometry, CurvedFacetDistanceIsContinuousAcrossTheRidge) {
+  using namespace contact_detail;
+  const Eigen::Vector3d mid(0.5, 0, 0.05);
+  const QuadNodes a = {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.5, -1, -0.2),
+                       mid, Eigen::Vector3d(0.25, -0.5, -0.05), Eigen::Vector3d(0.75, -0.5, -0.12)};
+  const QuadNodes b = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.5, 1, -0.2),
+                       mid, Eigen::Vector3d(0.75, 0.5, -0.05), Eigen::Vector3d(0.25, 0.5, -0.12)};
+  for (double z : {0.15, -0.04}) {
+    int edges = 0;
+    double prev = -1, worst = 0;
+    const int n = 400;
+    const double ds = 1.0 / n;
+    for (int k = 0; k <= n; ++k) {
+      const Eigen::Vector3d p(0.4, -0.5 + k * ds, z);
+      const QuadClosest ca = ClosestOnQuadTriangle(p, a), cb = ClosestOnQuadTriangle(p, b);
+      const QuadClosest& c = ca.dist2 <= cb.dist2 ? ca : cb;
+      if (c.feature == Feature::kEdge01) ++edges;
+      const double d = std::sqrt(c.dist2);
+      if (prev >= 0) worst = std::max(worst, std::abs(d - prev) / ds);
+      prev = d;
+    }
+    std::printf("ridge sweep z = %g: %d edge projections, max |dg/ds| %.3f\n", z, edges, worst);
+    EXPECT_LE(worst, 1.0 + 1e-6) << z;
+    if (z > 0) {
+      EXPECT_GT(edges, 10);  // the convex wedge is really visited
+    }
+  }
+}
+
 // Slave nodes penetrating a coarse sphere (an icosahedron, level 0) so that
 // closest features are faces, edges and vertices: the tangent (including the
 // curvature term of edges/vertices) matches finite differences.
