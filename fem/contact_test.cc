@@ -762,13 +762,13 @@ HertzResult HertzIndentation(int n, int core, double core_len, double L, double 
 }
 
 // Coarse, fast version of bench/contact_bench --hertz (refined figures in
-// fem/CONTACT.md): 8 Tet10 cells per side, 4 uniform ones over the contact
+// fem/CONTACT.md): 7 Tet10 cells per side, 3 uniform ones over the contact
 // zone (1.25 mm), growing to a 40 mm block (a/L <= 0.025, bonded-layer
 // stiffening < 3 %); the sphere tip is a level-7 icosphere cap (facet edge
 // 0.1 mm: the flat facets' mean inset e^2 / 8R = 1e-4 mm is 0.4 % of the
 // smallest d). Force within 5 % of Hertz at every step.
 TEST(Contact, HertzSphereIndentation) {
-  const HertzResult h = HertzIndentation(8, 4, 1.25, 40.0, 10.0, 0.1, 7, 2);
+  const HertzResult h = HertzIndentation(7, 3, 1.25, 40.0, 10.0, 0.1, 7, 2);
   ASSERT_TRUE(h.completed);
   ASSERT_EQ(h.force.size(), 2u);
   for (size_t i = 0; i < h.force.size(); ++i) {
