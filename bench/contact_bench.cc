@@ -90,30 +90,6 @@ void Strip(int n_along, int n_width, int n_thick, bool with_contact) {
   std::printf("\n");
 }
 
-// Graded 1-D coordinate on [0, 1] -> [0, L]: `core` uniform cells of size h0
-// up to `core_len`, then geometric growth to L (ratio found by bisection).
-// core == 0: the quadratic grading L s^2 of the earlier runs.
-double GradedCoordinate(double s, int n, int core, double core_len, double L) {
-  if (core <= 0) return L * s * s;
-  const double h0 = core_len / core;
-  const int m = n - core;
-  double lo = 1.0, hi = 3.0;
-  for (int it = 0; it < 200; ++it) {
-    const double r = 0.5 * (lo + hi);
-    double sum = 0, h = h0;
-    for (int j = 0; j < m; ++j) sum += (h *= r);
-    (sum > L - core_len ? hi : lo) = r;
-  }
-  const double r = 0.5 * (lo + hi);
-  const double i = s * n;
-  if (i <= core) return h0 * i;
-  double x = core_len, h = h0;
-  const int full = static_cast<int>(std::floor(i));
-  for (int j = core; j < full && j < n; ++j) x += (h *= r);
-  if (full < n) x += (i - full) * h * r;
-  return x;
-}
-
 struct HertzCase {
   int n = 8;              // cells per side of the quarter block
   double L = 12.0;        // block half-width and depth [mm]

@@ -102,60 +102,62 @@ double SpindleBellyArea(const SpindleGeometry& g) {
   return 4 * DiscreteQuarterDiskArea(g.n_cross) * g.belly_radius * g.belly_radius;
 }
 
-fem::Mesh MakeSpindleQuarter(const SpindleGeometry& g) {
-  g.Validate();
-  const int nz = 2 * g.n_tendon + g.n_belly;
-  const double t_frac = double(g.n_tendon) / nz;  // s2 fraction of each tendon
-  auto axial = [&](double s) {                   // piecewise linear: tendon cells, belly cells
+namespace {
+
+// Axial cells of a spindle: piecewise linear map s in [0, 1] -> z [mm] with
+// n_tendon cells in each tendon and n_belly cells in the belly.
+struct SpindleAxial {
+  const SpindleGeometry& g;
+  int cells() const { return 2 * g.n_tendon + g.n_belly; }
+  double operator()(double s) const {
+    const double t_frac = double(g.n_tendon) / cells();  // s fraction of each tendon
     if (s <= t_frac) return g.tendon_length * s / t_frac;
     if (s >= 1 - t_frac) return g.length - g.tendon_length * (1 - s) / t_frac;
     return g.tendon_length + (g.length - 2 * g.tendon_length) * (s - t_frac) / (1 - 2 * t_frac);
-  };
-  fem::Mesh m = fem::MakeMappedBox(g.n_cross, g.n_cross, nz, [&](const Eigen::Vector3d& s) {
+  }
+};
+
+// Regions "muscle" (belly) / "tendon" (ends) and meridian fibers, by element centroid.
+void SetSpindleRegionsAndFibers(const SpindleGeometry& g, fem::Mesh* m) {
+  m->region_names = {"muscle", "tendon"};
+  m->element_fiber.resize(m->NumElements());
+  for (int e = 0; e < m->NumElements(); ++e) {
+    const Eigen::Vector3d c = Centroid(*m, e);
+    const bool tendon = c.z() < g.tendon_length || c.z() > g.length - g.tendon_length;
+    m->element_region[e] = tendon ? 1 : 0;
+    const double slope = SpindleRadiusSlope(g, c.z()) / SpindleRadius(g, c.z());
+    m->element_fiber[e] = Eigen::Vector3d(c.x() * slope, c.y() * slope, 1.0).normalized();
+  }
+}
+
+}  // namespace
+
+fem::Mesh MakeSpindleQuarter(const SpindleGeometry& g) {
+  g.Validate();
+  const SpindleAxial axial{g};
+  fem::Mesh m = fem::MakeMappedBox(g.n_cross, g.n_cross, axial.cells(), [&](const Eigen::Vector3d& s) {
     const double z = axial(s(2));
     const Eigen::Vector2d q = SpindleRadius(g, z) * QuarterDisk(s(0), s(1));
     return Eigen::Vector3d(q.x(), q.y(), z);
   });
-  m.region_names = {"muscle", "tendon"};
-  m.element_fiber.resize(m.NumElements());
-  for (int e = 0; e < m.NumElements(); ++e) {
-    const Eigen::Vector3d c = Centroid(m, e);
-    const bool tendon = c.z() < g.tendon_length || c.z() > g.length - g.tendon_length;
-    m.element_region[e] = tendon ? 1 : 0;
-    const double slope = SpindleRadiusSlope(g, c.z()) / SpindleRadius(g, c.z());
-    m.element_fiber[e] = Eigen::Vector3d(c.x() * slope, c.y() * slope, 1.0).normalized();
-  }
+  SetSpindleRegionsAndFibers(g, &m);
   AddSets(&m);
   return fem::UpgradeToTet10(m);
 }
 
 fem::Mesh MakeSpindleHalf(const SpindleGeometry& g) {
   g.Validate();
-  const int nz = 2 * g.n_tendon + g.n_belly;
-  const double t_frac = double(g.n_tendon) / nz;
-  auto axial = [&](double s) {
-    if (s <= t_frac) return g.tendon_length * s / t_frac;
-    if (s >= 1 - t_frac) return g.length - g.tendon_length * (1 - s) / t_frac;
-    return g.tendon_length + (g.length - 2 * g.tendon_length) * (s - t_frac) / (1 - 2 * t_frac);
-  };
+  const SpindleAxial axial{g};
   // s0 in [0, 1] -> w = 2 s0 - 1 in [-1, 1] sweeps y from -R to R; s1 -> x
   // (s1 = 0 is the symmetry plane x = 0). Each half y >= 0 / y <= 0 is the
   // quarter-disk map, mirrored, so the mesh is symmetric about y = 0 up to
   // the triangulation of the cells.
-  fem::Mesh m = fem::MakeMappedBox(2 * g.n_cross, g.n_cross, nz, [&](const Eigen::Vector3d& s) {
+  fem::Mesh m = fem::MakeMappedBox(2 * g.n_cross, g.n_cross, axial.cells(), [&](const Eigen::Vector3d& s) {
     const double z = axial(s(2)), w = 2 * s(0) - 1;
     const Eigen::Vector2d q = SpindleRadius(g, z) * QuarterDisk(s(1), std::abs(w));
     return Eigen::Vector3d(q.x(), w < 0 ? -q.y() : q.y(), z);
   });
-  m.region_names = {"muscle", "tendon"};
-  m.element_fiber.resize(m.NumElements());
-  for (int e = 0; e < m.NumElements(); ++e) {
-    const Eigen::Vector3d c = Centroid(m, e);
-    const bool tendon = c.z() < g.tendon_length || c.z() > g.length - g.tendon_length;
-    m.element_region[e] = tendon ? 1 : 0;
-    const double slope = SpindleRadiusSlope(g, c.z()) / SpindleRadius(g, c.z());
-    m.element_fiber[e] = Eigen::Vector3d(c.x() * slope, c.y() * slope, 1.0).normalized();
-  }
+  SetSpindleRegionsAndFibers(g, &m);
   m.node_sets["sym_x"] = m.node_sets.at("ymin");
   m.node_sets["origin"] = m.node_sets.at("zmin");
   m.node_sets["insertion"] = m.node_sets.at("zmax");

@@ -14,6 +14,7 @@
 #include "fem/contact_geometry.h"
 #include "fem/mesh_gen.h"
 #include "fem/solver.h"
+#include "fem/tangent_check.h"
 
 namespace cosim::fem {
 namespace {
@@ -59,34 +60,12 @@ Mesh Merge(const Mesh& a, const Mesh& b) {
   return m;
 }
 
-class DenseSink : public BlockSink {
- public:
-  explicit DenseSink(int n) : K(Eigen::MatrixXd::Zero(3 * n, 3 * n)) {}
-  void Add(int a, int b, const Eigen::Matrix3d& block) override { K.block<3, 3>(3 * a, 3 * b) += block; }
-  Eigen::MatrixXd K;
-};
-
 // Central differences of f_int against the assembled tangent.
 double TangentError(Contact* c, const Eigen::VectorXd& u, int* active) {
-  const int n = static_cast<int>(u.size()) / 3;
-  c->Update(u, 1.0);
-  DenseSink sink(n);
-  Eigen::VectorXd f0 = Eigen::VectorXd::Zero(u.size());
-  c->Assemble(u, 1.0, &f0, &sink);
-  Eigen::MatrixXd Kfd(u.size(), u.size());
-  const double h = 1e-7;
-  for (int j = 0; j < u.size(); ++j) {
-    Eigen::VectorXd up = u, um = u;
-    up(j) += h;
-    um(j) -= h;
-    Eigen::VectorXd fp = Eigen::VectorXd::Zero(u.size()), fm = fp;
-    c->Assemble(up, 1.0, &fp, nullptr);
-    c->Assemble(um, 1.0, &fm, nullptr);
-    Kfd.col(j) = (fp - fm) / (2 * h);
-  }
+  const TangentCheck tc = CheckTangent(c, u, 1.0);
   c->Commit();
   *active = c->PairReports()[0].active_points;
-  return (Kfd - sink.K).norm() / std::max(sink.K.norm(), 1e-300);
+  return tc.RelativeError();
 }
 
 TEST(ContactGeometry, ClosestPointFeatures) {
@@ -695,27 +674,6 @@ struct HertzResult {
   std::vector<double> d, force, hertz;  // per step
   int iterations = 0;
 };
-
-// 1-D grading on [0, 1] -> [0, L]: `core` uniform cells over `core_len`
-// (the contact zone), then cells growing geometrically to L.
-double GradedCoordinate(double s, int n, int core, double core_len, double L) {
-  const double h0 = core_len / core;
-  double lo = 1.0, hi = 3.0;
-  for (int it = 0; it < 200; ++it) {
-    const double r = 0.5 * (lo + hi);
-    double sum = 0, h = h0;
-    for (int j = core; j < n; ++j) sum += (h *= r);
-    (sum > L - core_len ? hi : lo) = r;
-  }
-  const double r = 0.5 * (lo + hi);
-  const double i = s * n;
-  if (i <= core) return h0 * i;
-  double x = core_len, h = h0;
-  const int full = static_cast<int>(std::floor(i));
-  for (int j = core; j < full && j < n; ++j) x += (h *= r);
-  if (full < n) x += (i - full) * h * r;
-  return x;
-}
 
 HertzResult HertzIndentation(int n, int core, double core_len, double L, double R, double d,
                              int sphere_level, int steps) {

@@ -83,4 +83,25 @@ Mesh MakeCylinder(int n_cross, int n_axial, double radius, double length) {
   });
 }
 
+double GradedCoordinate(double s, int n, int core, double core_len, double L) {
+  if (core <= 0) return L * s * s;
+  const double h0 = core_len / core;
+  const int m = n - core;
+  double lo = 1.0, hi = 3.0;
+  for (int it = 0; it < 200; ++it) {
+    const double r = 0.5 * (lo + hi);
+    double sum = 0, h = h0;
+    for (int j = 0; j < m; ++j) sum += (h *= r);
+    (sum > L - core_len ? hi : lo) = r;
+  }
+  const double r = 0.5 * (lo + hi);
+  const double i = s * n;
+  if (i <= core) return h0 * i;
+  double x = core_len, h = h0;
+  const int full = static_cast<int>(std::floor(i));
+  for (int j = core; j < full && j < n; ++j) x += (h *= r);
+  if (full < n) x += (i - full) * h * r;
+  return x;
+}
+
 }  // namespace cosim::fem

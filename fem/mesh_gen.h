@@ -31,4 +31,10 @@ Mesh MakeCooksMembrane(int n, int nz, double thickness);
 // "zmax" the ends).
 Mesh MakeCylinder(int n_cross, int n_axial, double radius, double length);
 
+// Graded 1-D coordinate for mapped meshes, s in [0, 1] -> [0, L] [mm] over n
+// cells: `core` uniform cells of size core_len / core up to core_len (e.g. a
+// contact zone), then cells growing geometrically to L (ratio by bisection).
+// core <= 0: the quadratic grading L s^2.
+double GradedCoordinate(double s, int n, int core, double core_len, double L);
+
 }  // namespace cosim::fem

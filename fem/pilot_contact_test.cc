@@ -13,16 +13,10 @@
 #include "fem/mesh_gen.h"
 #include "fem/reference_solutions.h"
 #include "fem/solver.h"
+#include "fem/tangent_check.h"
 
 namespace cosim::fem {
 namespace {
-
-class DenseSink : public BlockSink {
- public:
-  explicit DenseSink(int n) : K(Eigen::MatrixXd::Zero(3 * n, 3 * n)) {}
-  void Add(int a, int b, const Eigen::Matrix3d& block) override { K.block<3, 3>(3 * a, 3 * b) += block; }
-  Eigen::MatrixXd K;
-};
 
 Material NeoHookeanMaterial(double mu, double K) {
   Material m;
@@ -41,24 +35,25 @@ struct PlateBlock {
   std::unique_ptr<PilotContact> pilot_contact;
 };
 
-void MakePlateBlock(PlateBlock* b, ElementType type, int n) {
+// The plane is `gap` [mm] above the block top; the pilot sits on it.
+void MakePlateBlock(PlateBlock* b, ElementType type, int n, double gap = 0.0) {
   Mesh mesh = MakeBox(n, n, n, 2.0, 2.0, 1.0);
   if (type == ElementType::kTet10) mesh = UpgradeToTet10(mesh);
   b->pilot = mesh.NumNodes();
-  mesh.nodes.push_back(Eigen::Vector3d(1.0, 1.0, 1.5));
+  mesh.nodes.push_back(Eigen::Vector3d(1.0, 1.0, 1.0 + gap));
   mesh.node_sets["plate"] = {b->pilot};
   b->model.mesh = std::move(mesh);
   b->model.materials = {NeoHookeanMaterial(1.0, 1000.0)};
   b->model.region_material = {0};
   b->model.curves.push_back(LoadCurve{"ramp", {0.0, 1.0}, {0.0, 1.0}});
   b->contact = std::make_unique<Contact>(b->model);
-  const int s = b->contact->AddRigidSurface(MakePlaneSurface({1.0, 1.0, 1.0}, -Eigen::Vector3d::UnitZ(), 3.0, 2));
+  const int s = b->contact->AddRigidSurface(MakePlaneSurface({1.0, 1.0, 1.0 + gap}, -Eigen::Vector3d::UnitZ(), 3.0, 2));
   ContactPairParams p;
   p.name = "plate";
   p.slave_facet_set = "zmax";
   p.master_rigid = s;
   p.augmented = true;
-  p.tolerance = 1e-7;
+  p.tolerance = 1e-8;
   p.penalty_factor = 100.0;
   b->contact->AddPair(p);
   b->pilot_contact = std::make_unique<PilotContact>(b->model, b->contact.get(), b->pilot,
@@ -76,23 +71,11 @@ TEST(PilotContact, TangentMatchesFiniteDifferencesIncludingThePilot) {
     for (int i = 0; i < u.size(); ++i) u(i) = d(rng);
     // The plate moved down by 0.05 and tilted by nothing: part of the top in contact.
     u.segment<3>(3 * b.pilot) = Eigen::Vector3d(0.01, -0.02, -0.05);
-    b.pilot_contact->Update(u, 1.0);
-    DenseSink sink(nn);
-    Eigen::VectorXd f0 = Eigen::VectorXd::Zero(u.size());
-    b.pilot_contact->Assemble(u, 1.0, &f0, &sink);
-    Eigen::MatrixXd Kfd(u.size(), u.size());
-    const double h = 1e-7;
-    for (int j = 0; j < u.size(); ++j) {
-      Eigen::VectorXd up = u, um = u;
-      up(j) += h;
-      um(j) -= h;
-      Eigen::VectorXd fp = Eigen::VectorXd::Zero(u.size()), fm = fp;
-      b.pilot_contact->Assemble(up, 1.0, &fp, nullptr);
-      b.pilot_contact->Assemble(um, 1.0, &fm, nullptr);
-      Kfd.col(j) = (fp - fm) / (2 * h);
-    }
+    const TangentCheck tc = CheckTangent(b.pilot_contact.get(), u, 1.0);
+    const Eigen::MatrixXd& Kfd = tc.K_fd;
+    const Eigen::VectorXd& f0 = tc.f;
     // The stabilization is in the tangent only, by design.
-    Eigen::MatrixXd K = sink.K;
+    Eigen::MatrixXd K = tc.K;
     K.block<3, 3>(3 * b.pilot, 3 * b.pilot) -= 1e-3 * Eigen::Matrix3d::Identity();
     ASSERT_GT(b.contact->PairReports().size(), 0u);
     EXPECT_GT((K.block<3, 3>(3 * b.pilot, 3 * b.pilot).norm()), 0.0) << "no pilot stiffness";
@@ -112,28 +95,15 @@ TEST(PilotContact, TangentMatchesFiniteDifferencesIncludingThePilot) {
 TEST(PilotContact, LoadControlledPlateCompressesBlockAsClosedForm) {
   for (ElementType type : {ElementType::kTet4, ElementType::kTet10}) {
     PlateBlock b;
-    MakePlateBlock(&b, type, 2);
-    Model& m = b.model;
     // Plate starts 0.01 mm above the block: out of contact until loaded.
-    m.mesh.nodes[b.pilot].z() = 1.0;
+    MakePlateBlock(&b, type, 2, 0.01);
+    Model& m = b.model;
     m.fixed = {{"xmin", {true, false, false}}, {"ymin", {false, true, false}},
                {"zmin", {false, false, true}}, {"plate", {true, true, false}}};
     const double F = 1.2;  // [N] on 4 mm^2: nominal stress 0.3 MPa (mu = 1)
     m.nodal_loads.push_back(NodalLoad{"plate", Eigen::Vector3d(0, 0, -F), 0});
     m.control.dt = m.control.dt_max = 0.25;
     m.control.end_time = 1.0;
-    // The surface at z = 1.01 in the reference: shift the contact surface
-    // (rebuild it so the plane is 0.01 mm above the block).
-    b.contact = std::make_unique<Contact>(m);
-    const int s = b.contact->AddRigidSurface(MakePlaneSurface({1.0, 1.0, 1.01}, -Eigen::Vector3d::UnitZ(), 3.0, 2));
-    ContactPairParams p;
-    p.name = "plate";
-    p.slave_facet_set = "zmax";
-    p.master_rigid = s;
-    p.augmented = true;
-    p.tolerance = 1e-8;
-    p.penalty_factor = 100.0;
-    b.contact->AddPair(p);
     // Stabilization ~1e-3 of the penalty stiffness x area.
     PilotContact pc(m, b.contact.get(), b.pilot, {"zmax"}, 1e-3 * 100.0 * 3.0 / 0.5 * 4.0);
     Solver solver(m);
