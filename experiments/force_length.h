@@ -120,7 +120,7 @@ double CylinderNormalisedActive(const fem::GwmActive& law, double stretch);
 // tau_max [MPa] such that a fully activated homogeneous bundle of reference
 // cross-section area [mm^2] gives f_max [N] at lambda = 1:
 //   tau_max = f_max / area / g(1),  g(1) = tau(a = 1, lambda = 1)/tau_max
-// (0.9986 for the study's GWM constants). Throws std::invalid_argument for
+// (0.9998 for the study's GWM constants). Throws std::invalid_argument for
 // non-positive / non-finite input.
 double CalibrateTauMax(double f_max, double area, const fem::GwmActive& law = {});
 
