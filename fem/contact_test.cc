@@ -14,28 +14,14 @@
 #include "fem/contact_geometry.h"
 #include "fem/mesh_gen.h"
 #include "fem/solver.h"
+#include "fem/test_models.h"
 #include "fem/tangent_check.h"
 
 namespace cosim::fem {
 namespace {
 
-Material NeoHookeanMaterial(double mu, double K) {
-  Material m;
-  m.name = "nh";
-  m.parts = {NeoHookean{mu}};
-  m.volumetric.K = K;
-  m.density = 1e-9;
-  return m;
-}
-
-Model MakeModel(Mesh mesh, const Material& mat) {
-  Model m;
-  m.mesh = std::move(mesh);
-  m.materials = {mat};
-  m.region_material = {0};
-  m.curves.push_back(LoadCurve{"ramp", {0.0, 1.0}, {0.0, 1.0}});
-  return m;
-}
+using test_models::MakeModel;
+using test_models::NeoHookeanMaterial;
 
 // Two meshes in one (b's node indices shifted, its sets prefixed "b_").
 Mesh Merge(const Mesh& a, const Mesh& b) {

@@ -13,18 +13,14 @@
 #include "fem/mesh_gen.h"
 #include "fem/reference_solutions.h"
 #include "fem/solver.h"
+#include "fem/test_models.h"
 #include "fem/tangent_check.h"
 
 namespace cosim::fem {
 namespace {
 
-Material NeoHookeanMaterial(double mu, double K) {
-  Material m;
-  m.name = "nh";
-  m.parts = {NeoHookean{mu}};
-  m.volumetric.K = K;
-  return m;
-}
+using test_models::MakeModel;
+using test_models::NeoHookeanMaterial;
 
 // A 2 x 2 x 1 mm block, a pilot node above it at (1, 1, 1.5), a rigid plane
 // (normal -z, towards the block) through the pilot.

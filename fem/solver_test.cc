@@ -3,6 +3,7 @@
 // moment equilibrium in torsion, dynamic amplification of a step load, and
 // the failure report for an impossible step.
 #include "fem/solver.h"
+#include "fem/test_models.h"
 
 #include <cmath>
 
@@ -15,23 +16,8 @@
 namespace cosim::fem {
 namespace {
 
-Material NeoHookeanMaterial(double mu, double K, double density = 1e-9) {
-  Material m;
-  m.name = "nh";
-  m.parts = {NeoHookean{mu}};
-  m.volumetric.K = K;
-  m.density = density;
-  return m;
-}
-
-Model MakeModel(Mesh mesh, const Material& mat) {
-  Model m;
-  m.mesh = std::move(mesh);
-  m.materials = {mat};
-  m.region_material = {0};
-  m.curves.push_back(LoadCurve{"ramp", {0.0, 1.0}, {0.0, 1.0}});
-  return m;
-}
+using test_models::MakeModel;
+using test_models::NeoHookeanMaterial;
 
 std::vector<int> BoundaryNodes(const Mesh& mesh) {
   std::vector<int> nodes;

@@ -7,20 +7,13 @@
 #include "fem/contact.h"
 #include "fem/mesh_gen.h"
 #include "fem/solver.h"
+#include "fem/test_models.h"
 
 namespace cosim::fem {
 namespace {
 
 TEST(StepGrowth, AugmentedContactStepsGrow) {
-  Model m;
-  m.mesh = MakeBox(4, 4, 2, 2.0, 2.0, 1.0);
-  Material mat;
-  mat.name = "nh";
-  mat.parts = {NeoHookean{1.0}};
-  mat.volumetric.K = 10.0;
-  m.materials = {mat};
-  m.region_material = {0};
-  m.curves.push_back(LoadCurve{"ramp", {0.0, 1.0}, {0.0, 1.0}});
+  Model m = test_models::MakeModel(MakeBox(4, 4, 2, 2.0, 2.0, 1.0), test_models::NeoHookeanMaterial(1.0, 10.0));
   m.fixed.push_back(FixedBc{"zmin", {true, true, true}});
   m.control.dt = 0.05;
   m.control.dt_max = 1.0;
