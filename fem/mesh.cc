@@ -10,14 +10,15 @@
 
 #include <Eigen/Dense>
 
+#include "fem/tet_topology.h"
+
 namespace cosim::fem {
 namespace {
 
-// Local corner triples of the four faces (outward for a positive element).
-constexpr int kFaceCorners[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
-// Local VTK mid-edge node between local corners a and b (a != b).
-constexpr int kEdgeNode[4][4] = {
-    {-1, 4, 6, 7}, {4, -1, 5, 8}, {6, 5, -1, 9}, {7, 8, 9, -1}};
+using tet::kEdgeNode;
+using tet::kFaceCorners;
+using tet::KeyEq;
+using tet::KeyLess;
 // The six edges in VTK mid-node order 4..9.
 constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
 
@@ -52,16 +53,6 @@ double Tet10JacobianDet(const Mesh& mesh, int e, double r, double s, double t) {
     }
   }
   return j.determinant();
-}
-
-// Element-wise comparisons (std::array's operators go through memcmp, slow in sorts).
-bool KeyLess(const std::array<int, 3>& a, const std::array<int, 3>& b) {
-  if (a[0] != b[0]) return a[0] < b[0];
-  if (a[1] != b[1]) return a[1] < b[1];
-  return a[2] < b[2];
-}
-bool KeyEq(const std::array<int, 3>& a, const std::array<int, 3>& b) {
-  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
 
 uint64_t EdgeKey(int a, int b) {

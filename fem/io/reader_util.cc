@@ -2,21 +2,14 @@
 
 #include <algorithm>
 
+#include "fem/tet_topology.h"
+
 namespace cosim::fem::io {
 namespace {
-constexpr int kFaceCorners[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
-constexpr int kEdgeNode[4][4] = {
-    {-1, 4, 6, 7}, {4, -1, 5, 8}, {6, 5, -1, 9}, {7, 8, 9, -1}};
-
-// Element-wise comparisons (std::array's operators go through memcmp, slow in sorts).
-bool KeyLess(const std::array<int, 3>& a, const std::array<int, 3>& b) {
-  if (a[0] != b[0]) return a[0] < b[0];
-  if (a[1] != b[1]) return a[1] < b[1];
-  return a[2] < b[2];
-}
-bool KeyEq(const std::array<int, 3>& a, const std::array<int, 3>& b) {
-  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
-}
+using tet::kEdgeNode;
+using tet::kFaceCorners;
+using tet::KeyEq;
+using tet::KeyLess;
 
 bool SameWinding(const std::array<int, 3>& a, const int* b) {
   for (int r = 0; r < 3; ++r) {
