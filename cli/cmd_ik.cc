@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/trial_options.h"
 #include "mocap/sto.h"
 #include "multibody/ik.h"
 #include "multibody/trial.h"
@@ -58,9 +59,8 @@ int IkCommand(const Args& args) {
   bool have_start = false, have_end = false, have_acc = false;
   double start = 0, end = 0, acc = 0, lowpass = 0;
   std::vector<std::pair<std::string, double>> weights;
-  std::vector<std::pair<std::string, std::string>> renames;
-  Eigen::Vector3d rot = Eigen::Vector3d::Zero();
-  bool rotate = false, no_clamp = false;
+  TrialOptions trial_opt;
+  bool no_clamp = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -83,27 +83,13 @@ int IkCommand(const Args& args) {
       lowpass = ParseNumber(a, value());
       if (!(lowpass > 0)) throw std::invalid_argument("--lowpass: cut-off must be > 0 Hz");
     }
-    else if (a == "--map") {
-      const std::string v = value();
-      const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
-        throw std::invalid_argument("--map expects TRIAL=MODEL, got '" + v + "'");
-      renames.emplace_back(v.substr(0, eq), v.substr(eq + 1));
-    }
     else if (a == "--weight") {
       const std::string v = value();
       const auto eq = v.find('=');
       if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--weight expects NAME=W, got '" + v + "'");
       weights.emplace_back(v.substr(0, eq), ParseNumber("--weight", v.substr(eq + 1)));
-    } else if (a == "--rotate") {
-      const std::string v = value();
-      double x, y, z;
-      char c1, c2;
-      std::istringstream is(v);
-      if (!(is >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',')
-        throw std::invalid_argument("--rotate expects AX,AY,AZ in degrees, got '" + v + "'");
-      rot = Eigen::Vector3d(x, y, z) * M_PI / 180.0;
-      rotate = true;
+    } else if (a == "--map" || a == "--rotate") {
+      trial_opt.Parse(a, value());
     } else {
       std::fprintf(stderr, "cosim ik: unknown argument '%s'\n%s", a.c_str(), kIkUsage);
       return 2;
@@ -124,12 +110,7 @@ int IkCommand(const Args& args) {
 
   multibody::SkeletonSystem sys(multibody::ReadModel(model_path));
   mocap::MarkerTrajectories trial = multibody::LoadMarkerTrial(markers_path);
-  if (rotate) multibody::RotateTrial(trial, multibody::BodyFixedXyz(rot));
-  for (const auto& [from, to] : renames) {
-    const int k = trial.MarkerIndex(from);
-    if (k < 0) throw std::invalid_argument("--map: trial has no marker '" + from + "'");
-    trial.names[k] = to;
-  }
+  trial_opt.Apply(&trial);
   multibody::StripLabelPrefixes(trial, sys.model());
   const auto common = multibody::CommonMarkers(trial, sys.model());
   std::printf("model %s: %d coordinates, %zu markers; trial %s: %d frames, %d markers, %zu in common\n",

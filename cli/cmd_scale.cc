@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/trial_options.h"
 #include "multibody/scale.h"
 #include "multibody/trial.h"
 
@@ -68,10 +69,9 @@ multibody::Measurement ParseMeasure(const std::string& v) {
 int ScaleCommand(const Args& args) {
   std::string model_path, static_path, out_path, setup_path, report_path;
   std::vector<multibody::Measurement> measures;
-  std::vector<std::pair<std::string, std::string>> renames;
-  bool have_start = false, have_end = false, no_place = false, rotate = false;
+  TrialOptions trial_opt;
+  bool have_start = false, have_end = false, no_place = false;
   double start = 0, end = 0;
-  Eigen::Vector3d rot = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -90,19 +90,8 @@ int ScaleCommand(const Args& args) {
     else if (a == "--start") { start = Number(a, value()); have_start = true; }
     else if (a == "--end") { end = Number(a, value()); have_end = true; }
     else if (a == "--no-placement") no_place = true;
-    else if (a == "--map") {
-      const std::string v = value();
-      const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
-        throw std::invalid_argument("--map expects TRIAL=MODEL, got '" + v + "'");
-      renames.emplace_back(v.substr(0, eq), v.substr(eq + 1));
-    }
-    else if (a == "--rotate") {
-      const auto v = Split(value(), ',');
-      if (v.size() != 3) throw std::invalid_argument("--rotate expects AX,AY,AZ in degrees");
-      rot = Eigen::Vector3d(Number(a, v[0]), Number(a, v[1]), Number(a, v[2])) * M_PI / 180.0;
-      rotate = true;
-    } else {
+    else if (a == "--map" || a == "--rotate") trial_opt.Parse(a, value());
+    else {
       std::fprintf(stderr, "cosim scale: unknown argument '%s'\n%s", a.c_str(), kScaleUsage);
       return 2;
     }
@@ -119,12 +108,7 @@ int ScaleCommand(const Args& args) {
   if (no_place) opt.place_markers = false;
   const multibody::Model model = multibody::ReadModel(model_path);
   mocap::MarkerTrajectories trial = multibody::LoadMarkerTrial(static_path);
-  if (rotate) multibody::RotateTrial(trial, multibody::BodyFixedXyz(rot));
-  for (const auto& [from, to] : renames) {
-    const int k = trial.MarkerIndex(from);
-    if (k < 0) throw std::invalid_argument("--map: trial has no marker '" + from + "'");
-    trial.names[k] = to;
-  }
+  trial_opt.Apply(&trial);
   multibody::StripLabelPrefixes(trial, model);
   const multibody::ScaleResult r = multibody::ScaleModel(model, trial, opt);
   multibody::WriteOsim(r.model, out_path);
