@@ -14,6 +14,7 @@ int RunRun(const Args& args);  // cli/cmd_run.cc
 int IkCommand(const Args&);     // cli/cmd_ik.cc
 int ScaleCommand(const Args&);  // cli/cmd_scale.cc
 int ExperimentCommand(const Args&);  // cli/cmd_experiment.cc
+int MaterialCommand(const Args&);    // cli/cmd_material.cc
 }  // namespace cosim::cli
 
 namespace {
@@ -26,6 +27,7 @@ const Command kCommands[] = {
     {"ik", "marker inverse kinematics: model + TRC/C3D -> .mot", cosim::cli::IkCommand},
     {"scale", "scale a model from a static trial, place markers", cosim::cli::ScaleCommand},
     {"experiment", "simple-muscle experiments: force-length, transverse, calibrate", cosim::cli::ExperimentCommand},
+    {"material", "material checks: strong ellipticity along standard paths", cosim::cli::MaterialCommand},
     {"version", "print the version", [](const cosim::cli::Args&) {
        std::printf("cosim 0.1.0\n");
        return 0;

@@ -413,13 +413,13 @@ HgoFiber StudyFiber() { return HgoFiber{0.17763, -0.16091}; }
 
 }  // namespace
 
-Material MusclePreset(double tau_max) {
+Material MusclePreset(double tau_max, OgdenConvention table1_reading) {
   if (!std::isfinite(tau_max) || tau_max < 0)
     throw std::invalid_argument("fem/material.cc: MusclePreset tau_max = " +
                                 std::to_string(tau_max) + " MPa (must be finite, >= 0)");
   Material m;
   m.name = "muscle";
-  m.parts.push_back(Ogden{{0.01522, 0.03846, 0.0376, -2e-5}, {2, -2, 4, -4}});
+  m.parts.push_back(FromOgdenConvention(table1_reading, {0.01522, 0.03846, 0.0376, -2e-5}, {2, -2, 4, -4}));
   m.parts.push_back(StudyFiber());
   ActiveFiber act;
   act.law.tau_max = tau_max;
@@ -428,10 +428,10 @@ Material MusclePreset(double tau_max) {
   return WithBulk(m);
 }
 
-Material TendonPreset() {
+Material TendonPreset(OgdenConvention table1_reading) {
   Material m;
   m.name = "tendon";
-  m.parts.push_back(Ogden{{0.1522, 0.3846, 0.376, -2e-3}, {2, -2, 4, -4}});
+  m.parts.push_back(FromOgdenConvention(table1_reading, {0.1522, 0.3846, 0.376, -2e-3}, {2, -2, 4, -4}));
   m.parts.push_back(StudyFiber());
   m.density = 1.12e-9;
   return WithBulk(m);

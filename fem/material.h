@@ -215,13 +215,23 @@ double InitialShearModulus(const IsochoricPart& part);
 // Volumetric form: kSimo1985, U = K/4 (J^2 - 1 - 2 ln J) (FEBio's "NIKE3D"
 // pressure model; FEBio 4's own default is K/2 (ln J)^2). Density 1.06e-9 tonne/mm^3 (muscle), 1.12e-9 (tendon, aponeurosis).
 inline constexpr double kPresetBulkToShear = 1000.0;
+// Table 1 prints its Ogden constants without naming the convention; the
+// reference (REFERENCE.md section 2) takes the classic form (mu0 = 0.052 MPa
+// for the muscle), the default here. `table1_reading` reads the same numbers
+// as another code's coefficients (FromOgdenConvention): kFebio (c_i, mu0 =
+// 0.0456 MPa) or kAbaqus (mu_i, mu0 = 0.0913 MPa). The classic reading has
+// mu_2 alpha_2 < 0 and is not strongly elliptic in plane-strain compression
+// below a stretch of ~0.72 nor (with the fibres) in uniaxial fibre tension
+// above ~1.35; the FEBio and Abaqus readings are (fem/ellipticity.h,
+// fem/MATERIALS.md). K = 1000 mu0 of the reading used.
 // Muscle: Ogden matrix (mu = 0.01522, 0.03846, 0.0376, -2e-5 MPa; alpha = 2,
 // -2, 4, -4; mu0 = 0.052 MPa) + HGO fibers (k1 = 0.17763 MPa, k2 = -0.16091)
 // + GWM active fiber stress with the given tau_max [MPa] (Kirchhoff measure).
-Material MusclePreset(double tau_max = 0.3);
+Material MusclePreset(double tau_max = 0.3,
+                      OgdenConvention table1_reading = OgdenConvention::kClassic);
 // Tendon: Ogden (mu = 0.1522, 0.3846, 0.376, -2e-3 MPa; alpha = 2, -2, 4, -4;
 // mu0 = 0.5236 MPa) + HGO fibers (k1 = 0.17763 MPa, k2 = -0.16091).
-Material TendonPreset();
+Material TendonPreset(OgdenConvention table1_reading = OgdenConvention::kClassic);
 // Aponeurosis: Yeoh C10 = 30, C20 = 80, C30 = 800 N/cm^2 = 0.3, 0.8, 8 MPa (mu0 = 0.6 MPa).
 Material AponeurosisPreset();
 
