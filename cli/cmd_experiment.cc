@@ -21,7 +21,7 @@ namespace cosim::cli {
 namespace {
 
 const char* kUsage = R"(usage:
-  cosim experiment run FILE.xml --out DIR [--force N | --tau-max MPA]
+  cosim experiment run FILE.xml --out DIR [--force N | --tau-max MPA] [--ogden-convention C]
   cosim experiment force-length --out DIR [--coarse] [--force N | --tau-max MPA]
   cosim experiment calibrate --force N --area MM2
   cosim experiment transverse --out DIR [--coarse] [--force N | --tau-max MPA]
@@ -43,6 +43,11 @@ force-length: fusiform muscle (quarter model, symmetry planes x = 0 and y = 0,
   --force N      calibrate tau_max for this force on the belly cross-section
                  (default 410.7 N, SUPSP of the Wu model)
   --coarse       coarse meshes (fast, for checks)
+  --ogden-convention classic|febio|abaqus
+                 how Table 1's Ogden numbers (muscle, tendon) are read; default:
+                 the experiment file's, else classic. The classic reading is not
+                 strongly elliptic in strong compression and past ~1.36 in tension
+                 (`cosim material check`); febio is (all commands)
 
 Exit status: 0 all points converged; 3 results written but some points did not
   converge (listed in DIR/summary.txt); 1 error; 2 bad usage.
@@ -83,6 +88,7 @@ struct Options {
   double area = -1;
   std::vector<double> loads;  // transverse: load fractions of F_iso
   std::string file;           // run: the experiment file
+  std::string ogden_convention;  // "" = the file's / classic
 };
 
 Options Parse(const Args& args, size_t first) {
@@ -98,6 +104,11 @@ Options Parse(const Args& args, size_t first) {
     else if (a == "--force") o.force = ParseNumber(a, value());
     else if (a == "--tau-max") o.tau_max = ParseNumber(a, value());
     else if (a == "--area") o.area = ParseNumber(a, value());
+    else if (a == "--ogden-convention") {
+      o.ogden_convention = value();
+      if (o.ogden_convention != "classic" && o.ogden_convention != "febio" && o.ogden_convention != "abaqus")
+        throw std::invalid_argument("option --ogden-convention: '" + o.ogden_convention + "' is not classic, febio or abaqus");
+    }
     else if (a == "--loads") {
       std::stringstream list(value());
       std::string item;
@@ -131,7 +142,7 @@ std::string Summary(const char* name, const experiments::ForceLengthResult& r) {
 std::string Cylinder(const Options& o, const experiments::ExperimentFile& file, double tau_max,
                      const std::vector<double>& stretches) {
   const experiments::CylinderGeometry& cg = file.cylinder;
-  const experiments::ForceLengthSetup cs = experiments::CylinderSetup(cg, tau_max);
+  const experiments::ForceLengthSetup cs = experiments::CylinderSetup(cg, tau_max, file.table1_reading);
   const experiments::ForceLengthResult cyl = experiments::RunForceLength(cs, stretches);
   experiments::WriteForceLengthCsv(o.out + "/force_length_cylinder.csv", cyl);
   experiments::WriteForceLengthPlot(o.out + "/force_length_cylinder.svg", cyl,
@@ -150,6 +161,12 @@ std::string Cylinder(const Options& o, const experiments::ExperimentFile& file, 
   return s2.str();
 }
 
+void ApplyConvention(const Options& o, experiments::ExperimentFile* f) {
+  if (o.ogden_convention == "classic") f->table1_reading = fem::OgdenConvention::kClassic;
+  else if (o.ogden_convention == "febio") f->table1_reading = fem::OgdenConvention::kFebio;
+  else if (o.ogden_convention == "abaqus") f->table1_reading = fem::OgdenConvention::kAbaqus;
+}
+
 // The experiment the command-line options describe.
 experiments::ExperimentFile FromOptions(const Options& o, const char* type) {
   experiments::ExperimentFile f;
@@ -161,6 +178,7 @@ experiments::ExperimentFile FromOptions(const Options& o, const char* type) {
   f.has_cylinder = f.type == std::string("force-length");
   if (!o.coarse) f.cylinder.n_cross = 3, f.cylinder.n_axial = 6;
   if (!o.loads.empty()) f.load_fractions = o.loads;
+  ApplyConvention(o, &f);
   return f;
 }
 
@@ -177,12 +195,14 @@ int ForceLength(const Options& o, const experiments::ExperimentFile& file) {
        << g.tendon_radius << " mm), belly radius " << g.belly_radius << " mm, belly area " << area
        << " mm^2 (discrete); tau_max = " << tau_max << " MPa";
   if (file.tau_max <= 0) head << " (calibrated for " << file.calibrate_force << " N)";
-  head << "\n";
+  head << "\nTable 1 Ogden constants read in the " << fem::ToString(file.table1_reading)
+       << " convention (cosim material check --preset muscle --ogden-convention "
+       << fem::ToString(file.table1_reading) << ")\n";
   std::printf("%s", head.str().c_str());
   std::fflush(stdout);
 
   const auto stretches = file.stretches.empty() ? experiments::DefaultStretches() : file.stretches;
-  experiments::ForceLengthSetup setup = experiments::SpindleSetup(g, tau_max);
+  experiments::ForceLengthSetup setup = experiments::SpindleSetup(g, tau_max, file.table1_reading);
   setup.max_stretch_step = file.max_stretch_step;
   setup.activation = file.activation;
   const experiments::ForceLengthResult spindle = experiments::RunForceLength(setup, stretches);
@@ -213,6 +233,7 @@ int Transverse(const Options& o, const experiments::ExperimentFile& file) {
   ts.penetration_tol = file.penetration_tol;
   ts.indent_step = file.indent_step;
   ts.activation = file.activation;
+  ts.table1_reading = file.table1_reading;
   ts.tau_max = file.tau_max > 0 ? file.tau_max : experiments::CalibrateTauMax(file.calibrate_force, area);
   std::ostringstream head;
   if (!file.path.empty()) head << "experiment file: " << file.path << "\n";
@@ -220,7 +241,7 @@ int Transverse(const Options& o, const experiments::ExperimentFile& file) {
        << ts.geometry.belly_radius << " mm, indenter radius " << ts.indenter_radius
        << " mm; tau_max = " << ts.tau_max << " MPa";
   if (file.tau_max <= 0) head << " (calibrated for " << file.calibrate_force << " N on " << area << " mm^2)";
-  head << "\n";
+  head << "\nTable 1 Ogden constants read in the " << fem::ToString(file.table1_reading) << " convention\n";
   std::printf("%s", head.str().c_str());
   std::fflush(stdout);
   std::ostringstream progress;
@@ -292,6 +313,7 @@ int ExperimentCommand(const Args& args) {
     }
     if (o.tau_max > 0) file.tau_max = o.tau_max;
     if (o.force > 0) file.calibrate_force = o.force, file.tau_max = o.tau_max;
+    ApplyConvention(o, &file);
     return file.type == "transverse" ? Transverse(o, file) : ForceLength(o, file);
   }
   if (sub == "calibrate") {

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fem/ellipticity.h"
 #include "fem/solver.h"
 
 namespace cosim::experiments {
@@ -81,7 +82,9 @@ ActivationOutcome ActivateDynamically(const fem::Model& model,
         if (dt < dt_min) {
           std::ostringstream s;
           s << "dynamic activation failed at t = " << st.time << " s (activation "
-            << activation * std::min(1.0, (st.time - t0) / p.ramp) << "): " << rep.reason;
+            << activation * std::min(1.0, (st.time - t0) / p.ramp) << "): " << rep.reason
+            << "; at the last converged state (t = " << st.time << " s): "
+            << fem::CheckModelEllipticity(sd, st).Describe(md.mesh.region_names);
           throw std::runtime_error(s.str());
         }
         continue;

@@ -6,6 +6,8 @@
 //     <spindle length="100" tendon_length="8" belly_radius="20" tendon_radius="18"
 //              n_cross="2" n_tendon="1" n_belly="8"/>
 //     <muscle calibrate_force="410.7"/>           <!-- or tau_max="0.3356" [MPa] -->
+//     <!-- optional on <muscle>: ogden_convention="classic|febio|abaqus": how Table 1's
+//          Ogden numbers (muscle and tendon) are read; default classic (fem/material.h) -->
 //     <stretches from="0.5" to="1.5" step="0.05"/> <!-- or values="0.8 0.9 1" (force-length) -->
 //     <max_stretch_step value="0.0125"/>           <!-- force-length, optional -->
 //     <cylinder radius="10" length="40" n_cross="2" n_axial="4"/>  <!-- force-length, optional -->
@@ -25,6 +27,7 @@
 
 #include "experiments/activation_protocol.h"
 #include "experiments/muscle_geometry.h"
+#include "fem/material.h"
 
 namespace cosim::experiments {
 
@@ -34,6 +37,7 @@ struct ExperimentFile {
   SpindleGeometry spindle;
   double tau_max = -1.0;            // [MPa]; <= 0: calibrate for calibrate_force
   double calibrate_force = 410.7;   // [N] (Wu model SUPSP)
+  fem::OgdenConvention table1_reading = fem::OgdenConvention::kClassic;
   std::vector<double> stretches;    // force-length; empty = 0.5, 0.55, ..., 1.5
   double max_stretch_step = 0.0125; // [-]
   bool has_cylinder = false;        // also run the homogeneous cylinder (force-length)

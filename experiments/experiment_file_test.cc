@@ -50,6 +50,11 @@ TEST(ExperimentFile, ShippedExamplesParse) {
   EXPECT_NEAR(tr.load_fractions[3], 0.24, 1e-15);
   EXPECT_DOUBLE_EQ(tr.indenter_radius, 10.0);
   EXPECT_NO_THROW(ReadExperimentFile(Example("force_length/spindle_coarse.xml")));
+  EXPECT_EQ(fl.table1_reading, fem::OgdenConvention::kClassic);  // the default
+  EXPECT_EQ(ReadExperimentFile(Example("force_length/spindle_coarse_febio.xml")).table1_reading,
+            fem::OgdenConvention::kFebio);
+  EXPECT_EQ(ReadExperimentFile(Example("force_length/spindle_febio.xml")).table1_reading,
+            fem::OgdenConvention::kFebio);
   EXPECT_NO_THROW(ReadExperimentFile(Example("transverse/transverse_coarse.xml")));
 }
 
@@ -71,6 +76,8 @@ TEST(ExperimentFile, BadFilesNameTheFileAndLine) {
       {"<cosim_experiment type=\"transverse\">\n  <stretches values=\"1\"/>\n</cosim_experiment>\n",
        "does not apply to a transverse", 2},
       {"<cosim_experiment type=\"walk\"/>\n", "type must be", 1},
+      {"<cosim_experiment type=\"force-length\">\n  <muscle ogden_convention=\"ansys\"/>\n</cosim_experiment>\n",
+       "is not classic, febio or abaqus", 2},
       {"<cosim_experiment type=\"transverse\">\n  <muscle tau_max=\"0.3\" calibrate_force=\"400\"/>\n</cosim_experiment>\n",
        "not both", 2},
       {"<cosim_experiment type=\"transverse\">\n  <activation dt=\"nan\"/>\n</cosim_experiment>\n",

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "emg/svg_plot.h"
+#include "fem/ellipticity.h"
 #include "fem/solver.h"
 
 namespace cosim::experiments {
@@ -63,7 +64,8 @@ std::vector<double> RunBranch(const ForceLengthSetup& s, double activation,
   if (!r.completed) {
     std::ostringstream msg;
     msg << branch << " branch (activation " << activation << ") stopped at t = " << r.final_time
-        << ": " << r.reason;
+        << ": " << r.reason << "; at the last converged state (t = " << state.time
+        << "): " << fem::CheckModelEllipticity(solver, state).Describe(m.mesh.region_names);
     *failure = msg.str();
   }
   return force;
@@ -250,10 +252,11 @@ ForceLengthPoint RunIsometricPoint(const ForceLengthSetup& s, double stretch) {
   return p;
 }
 
-ForceLengthSetup SpindleSetup(const SpindleGeometry& g, double tau_max) {
+ForceLengthSetup SpindleSetup(const SpindleGeometry& g, double tau_max,
+                              fem::OgdenConvention table1_reading) {
   ForceLengthSetup s;
   s.model.mesh = MakeSpindleQuarter(g);
-  s.model.materials = {fem::MusclePreset(tau_max), fem::TendonPreset()};
+  s.model.materials = {fem::MusclePreset(tau_max, table1_reading), fem::TendonPreset(table1_reading)};
   s.model.region_material = {0, 1};
   s.model.fixed = {{"sym_x", {true, false, false}},
                    {"sym_y", {false, true, false}},
@@ -264,10 +267,11 @@ ForceLengthSetup SpindleSetup(const SpindleGeometry& g, double tau_max) {
   return s;
 }
 
-ForceLengthSetup CylinderSetup(const CylinderGeometry& g, double tau_max) {
+ForceLengthSetup CylinderSetup(const CylinderGeometry& g, double tau_max,
+                               fem::OgdenConvention table1_reading) {
   ForceLengthSetup s;
   s.model.mesh = MakeCylinderQuarter(g);
-  s.model.materials = {fem::MusclePreset(tau_max)};
+  s.model.materials = {fem::MusclePreset(tau_max, table1_reading)};
   s.model.region_material = {0};
   s.model.fixed = {{"sym_x", {true, false, false}},
                    {"sym_y", {false, true, false}},

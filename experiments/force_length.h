@@ -103,10 +103,13 @@ ForceLengthPoint RunIsometricPoint(const ForceLengthSetup& setup, double stretch
 // Spindle quarter: belly MusclePreset(tau_max), ends TendonPreset; symmetry
 // planes sym_x (u_x = 0), sym_y (u_y = 0); origin clamped; insertion clamped
 // laterally (u_x = u_y = 0), its z motion prescribed by the sweep.
-ForceLengthSetup SpindleSetup(const SpindleGeometry& g, double tau_max);
+// table1_reading: how Table 1's Ogden numbers are read (fem::MusclePreset).
+ForceLengthSetup SpindleSetup(const SpindleGeometry& g, double tau_max,
+                              fem::OgdenConvention table1_reading = fem::OgdenConvention::kClassic);
 // Homogeneous cylinder quarter, muscle only, roller ends: sym_x, sym_y,
 // origin u_z = 0, insertion u_z prescribed, lateral surface free.
-ForceLengthSetup CylinderSetup(const CylinderGeometry& g, double tau_max);
+ForceLengthSetup CylinderSetup(const CylinderGeometry& g, double tau_max,
+                               fem::OgdenConvention table1_reading = fem::OgdenConvention::kClassic);
 
 // Closed form for the homogeneous cylinder: with the Kirchhoff active stress
 // tau(lambda) a (x) a the active part of the axial force is exactly

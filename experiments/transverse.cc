@@ -38,7 +38,7 @@ HalfModel MakeHalfModel(const TransverseSetup& s) {
   HalfModel h;
   fem::Model& m = h.model;
   m.mesh = MakeSpindleHalf(s.geometry);
-  m.materials = {fem::MusclePreset(s.tau_max), fem::TendonPreset()};
+  m.materials = {fem::MusclePreset(s.tau_max, s.table1_reading), fem::TendonPreset(s.table1_reading)};
   m.region_material = {0, 1};
   h.axis_point = Eigen::Vector3d(0.0, s.geometry.belly_radius + s.indenter_radius, s.geometry.length / 2);
   h.pilot = m.mesh.NumNodes();

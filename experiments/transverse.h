@@ -25,12 +25,15 @@
 
 #include "experiments/activation_protocol.h"
 #include "experiments/muscle_geometry.h"
+#include "fem/material.h"
 
 namespace cosim::experiments {
 
 struct TransverseSetup {
   SpindleGeometry geometry;            // the half mesh is built from it
   double tau_max = 0.33;               // [MPa]
+  // How Table 1's Ogden numbers are read (fem::MusclePreset).
+  fem::OgdenConvention table1_reading = fem::OgdenConvention::kClassic;
   double indenter_radius = 10.0;       // [mm]
   std::vector<double> load_fractions = {0.06, 0.12, 0.18, 0.24};  // of F_iso [-]
   double penalty_factor = 10.0;        // contact penalty factor (fem/contact.h) [-]

@@ -1,9 +1,12 @@
 #include "fem/element.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
+#include "fem/ellipticity.h"
 #include "fem/shape.h"
 
 namespace cosim::fem {
@@ -201,6 +204,21 @@ ElementFields ComputeElementFields(const ElementInput& in) {
   f.fiber_stretch = fiber_stretch;
   f.fiber_stress = fiber_stress;
   return f;
+}
+
+double ElementMinAcousticEigenvalue(const ElementInput& in, int directions) {
+  const auto& rule = StiffnessRule(in.type);
+  double worst = std::numeric_limits<double>::infinity();
+  for (const QuadraturePoint& qp : rule) {
+    PointKinematics k;
+    if (!Kinematics(in, qp, &k) || !(k.J > 0)) return std::nan("");
+    MaterialPointInput mp;
+    mp.F = k.F;
+    mp.activation = in.activation;
+    if (in.fibers) mp.a0 = in.fibers[&qp - rule.data()];
+    worst = std::min(worst, CheckEllipticity(*in.material, mp, directions).min_eigenvalue);
+  }
+  return worst;
 }
 
 }  // namespace cosim::fem

@@ -70,4 +70,11 @@ struct ElementFields {
 };
 ElementFields ComputeElementFields(const ElementInput& in);
 
+// Smallest acoustic-tensor eigenvalue (fem/ellipticity.h, CheckEllipticity
+// with `directions` sampled directions) over the element's stiffness
+// quadrature points [MPa], with the volumetric law at each point's det F.
+// Negative: the material is not strongly elliptic there. NaN if the element
+// is inverted (det F <= 0 at a point).
+double ElementMinAcousticEigenvalue(const ElementInput& in, int directions = 200);
+
 }  // namespace cosim::fem

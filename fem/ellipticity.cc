@@ -1,6 +1,8 @@
 #include "fem/ellipticity.h"
 
 #include <algorithm>
+#include <limits>
+#include <sstream>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -8,7 +10,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "fem/element.h"
 #include "fem/material_internal.h"
+#include "fem/solver.h"
 
 namespace cosim::fem {
 namespace {
@@ -192,6 +196,67 @@ EllipticityScan ScanEllipticity(const Material& m, DeformationPath path, double 
     scan.boundaries.push_back(0.5 * (lo + hi));
   }
   return scan;
+}
+
+ModelEllipticity CheckModelEllipticity(const Solver& solver, const State& state, int directions) {
+  const Mesh& mesh = solver.model().mesh;
+  const int ne = mesh.NumElements();
+  const std::vector<double> act = solver.ElementActivation(state.time, {});
+  std::vector<double> worst(ne);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (int e = 0; e < ne; ++e) {
+    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes];
+    const ElementInput in = solver.assembler().MakeInput(e, state.u, act[e], X, ue);
+    worst[e] = ElementMinAcousticEigenvalue(in, directions);
+  }
+  ModelEllipticity r;
+  r.elements = ne;
+  r.non_elliptic_per_region.assign(mesh.region_names.size(), 0);
+  r.worst = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < ne; ++e) {
+    if (std::isnan(worst[e])) {
+      ++r.inverted;
+      continue;
+    }
+    if (worst[e] <= 0) {
+      ++r.non_elliptic;
+      const int reg = e < static_cast<int>(mesh.element_region.size()) ? mesh.element_region[e] : -1;
+      if (reg >= 0 && reg < static_cast<int>(r.non_elliptic_per_region.size())) ++r.non_elliptic_per_region[reg];
+    }
+    if (worst[e] < r.worst) {
+      r.worst = worst[e], r.worst_element = e;
+      r.worst_region = e < static_cast<int>(mesh.element_region.size()) ? mesh.element_region[e] : -1;
+      const Model& model = solver.model();
+      const double mu0 =
+          r.worst_region >= 0 && r.worst_region < static_cast<int>(model.region_material.size())
+              ? InitialShearModulus(model.materials[model.region_material[r.worst_region]])
+              : 0.0;
+      r.worst_relative = mu0 > 0 ? worst[e] / mu0 : std::nan("");
+    }
+  }
+  return r;
+}
+
+std::string ModelEllipticity::Describe(const std::vector<std::string>& region_names) const {
+  std::ostringstream s;
+  s << non_elliptic << " of " << elements << " elements not strongly elliptic";
+  bool first = true;
+  for (std::size_t k = 0; k < non_elliptic_per_region.size(); ++k) {
+    if (!non_elliptic_per_region[k]) continue;
+    s << (first ? " (" : ", ") << (k < region_names.size() ? region_names[k] : "region " + std::to_string(k))
+      << " " << non_elliptic_per_region[k];
+    first = false;
+  }
+  if (!first) s << ")";
+  if (inverted) s << ", " << inverted << " inverted";
+  if (worst_element >= 0) {
+    s << "; smallest acoustic eigenvalue " << worst << " MPa";
+    if (std::isfinite(worst_relative)) s << " (" << worst_relative << " of the initial shear modulus)";
+    s << " in element " << worst_element + 1 << " (1-based";
+    if (worst_region >= 0 && worst_region < static_cast<int>(region_names.size())) s << ", " << region_names[worst_region];
+    s << ")";
+  }
+  return s.str();
 }
 
 }  // namespace cosim::fem

@@ -88,4 +88,27 @@ struct EllipticityScan {
 EllipticityScan ScanEllipticity(const Material& m, DeformationPath path, double from, double to,
                                 int samples = 41, double activation = 0.0);
 
+// The same check over a solved model: every element's quadrature points at
+// `state` (activations at state.time), fem::ElementMinAcousticEigenvalue.
+// For diagnosing a run that stalls or inverts an element: call it on the
+// last converged state.
+class Solver;
+struct State;
+struct ModelEllipticity {
+  int elements = 0;             // elements checked
+  int inverted = 0;             // elements with det F <= 0 at a point (not checked)
+  int non_elliptic = 0;         // elements with a negative eigenvalue at some point
+  std::vector<int> non_elliptic_per_region;  // by region id
+  int worst_element = -1;       // 0-based, smallest eigenvalue
+  int worst_region = -1;        // its region id
+  double worst = 0.0;           // that eigenvalue [MPa]
+  double worst_relative = 0.0;  // worst / initial shear modulus of that element's material [-]
+  // One line, e.g. "12 of 360 elements not strongly elliptic (muscle 12);
+  // smallest acoustic eigenvalue -0.0213 MPa (-0.41 mu0) in element 43
+  // (1-based, muscle)". A small positive worst_relative (a material close
+  // to losing ellipticity) can already let the structure buckle or crease.
+  std::string Describe(const std::vector<std::string>& region_names) const;
+};
+ModelEllipticity CheckModelEllipticity(const Solver& solver, const State& state, int directions = 200);
+
 }  // namespace cosim::fem

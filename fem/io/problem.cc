@@ -276,20 +276,31 @@ class CosimParser {
     x_.CheckChildren(mats, {"material"});
     for (const XMLElement* me = mats->FirstChildElement("material"); me;
          me = me->NextSiblingElement("material")) {
-      x_.CheckAttributes(me, {"name", "density", "preset", "tau_max"});
+      x_.CheckAttributes(me, {"name", "density", "preset", "tau_max", "ogden_convention"});
       Material mat;
       const std::string name = x_.Str(me, "name");
       if (material_index_.count(name)) x_.Fail(me, "material '" + name + "' defined twice");
       bool has_volumetric = false;
       if (x_.Has(me, "preset")) {
         const std::string preset = Lower(x_.Str(me, "preset"));
-        if (preset == "muscle") mat = MusclePreset(x_.Num(me, "tau_max", 0.3));
-        else if (preset == "tendon") mat = TendonPreset();
+        OgdenConvention reading = OgdenConvention::kClassic;
+        if (x_.Has(me, "ogden_convention")) {
+          const std::string conv = Lower(x_.Str(me, "ogden_convention"));
+          if (conv == "febio") reading = OgdenConvention::kFebio;
+          else if (conv == "abaqus") reading = OgdenConvention::kAbaqus;
+          else if (conv != "classic")
+            x_.Fail(me, "attribute 'ogden_convention': '" + conv + "' is not classic, abaqus or febio");
+          if (preset == "aponeurosis") x_.Fail(me, "attribute 'ogden_convention' does not apply to the Yeoh aponeurosis preset");
+        }
+        if (preset == "muscle") mat = MusclePreset(x_.Num(me, "tau_max", 0.3), reading);
+        else if (preset == "tendon") mat = TendonPreset(reading);
         else if (preset == "aponeurosis") mat = AponeurosisPreset();
         else x_.Fail(me, "attribute 'preset': '" + preset + "' is not muscle, tendon or aponeurosis");
         has_volumetric = true;
       } else if (x_.Has(me, "tau_max")) {
         x_.Fail(me, "attribute 'tau_max' only applies to preset=\"muscle\"");
+      } else if (x_.Has(me, "ogden_convention")) {
+        x_.Fail(me, "attribute 'ogden_convention' only applies to preset=\"muscle\" or \"tendon\" (an <ogden> part has its own 'convention')");
       }
       mat.name = name;
       mat.density = x_.Num(me, "density", mat.density);

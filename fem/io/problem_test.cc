@@ -153,6 +153,19 @@ TEST(CosimProblemTest, ActiveMusclePresetFibersAndActivationAreRead) {
   EXPECT_DOUBLE_EQ(m.control.must_points[0], 0.05);
 }
 
+TEST(CosimProblemTest, PresetOgdenConventionIsRead) {
+  const Problem p = ParseCosimProblem(R"(<cosim_problem version="1">
+  <generate type="box" nx="1" ny="1" nz="1" lx="1" ly="1" lz="1"/>
+  <materials><material name="t" preset="tendon" ogden_convention="febio"/></materials>
+  <fibers uniform="0 0 1"/>
+  <step end_time="1" dt="1"/>
+</cosim_problem>)", "t.xml", "");
+  const Ogden& o = std::get<Ogden>(p.model.materials[0].parts[0]);
+  // FEBio c_i = mu_classic alpha_i: mu_classic = c_i / m_i.
+  EXPECT_DOUBLE_EQ(o.mu[1], 0.3846 / -2.0);
+  EXPECT_NEAR(InitialShearModulus(p.model.materials[0]), 0.5 * (0.1522 + 0.3846 + 0.376 - 2e-3), 1e-12);
+}
+
 // ----------------------------------------------------------------- errors
 
 const char* kGood = R"(<cosim_problem version="1">
@@ -189,6 +202,15 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(CosimProblemErrorTest, TheReferenceInputParses) { EXPECT_EQ(ErrorOf(kGood), ""); }
+
+TEST(CosimProblemErrorTest, BadOgdenConventionOnAPresetIsNamed) {
+  const std::string e = ErrorOf(Replace(kGood, "<material name=\"m\"><neo_hookean mu=\"1\"/><volumetric K=\"100\"/></material>",
+                                        "<material name=\"m\" preset=\"muscle\" ogden_convention=\"ansys\"/>"));
+  EXPECT_NE(e.find("test.xml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("'ansys' is not classic, abaqus or febio"), std::string::npos) << e;
+  const std::string e2 = ErrorOf(Replace(kGood, "<material name=\"m\">", "<material name=\"m\" ogden_convention=\"febio\">"));
+  EXPECT_NE(e2.find("only applies to preset"), std::string::npos) << e2;
+}
 
 TEST(CosimProblemErrorTest, UnknownMaterialNamesTheLineAndTheName) {
   const std::string t = Replace(

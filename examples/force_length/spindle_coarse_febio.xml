@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<!-- Force-length, coarse mesh, Table 1's Ogden numbers read in the FEBio convention
+     (see spindle_febio.xml for why). Units: mm, MPa, N, s.
+     Run:  cosim experiment run examples/force_length/spindle_coarse_febio.xml --out out/fl_coarse_febio -->
+<cosim_experiment type="force-length">
+  <spindle length="100" tendon_length="8" belly_radius="20" tendon_radius="18"
+           n_cross="2" n_tendon="1" n_belly="8"/>
+  <muscle calibrate_force="410.7" ogden_convention="febio"/>
+  <stretches from="0.5" to="1.5" step="0.05"/>
+  <cylinder radius="10" length="40" n_cross="2" n_axial="4"/>
+</cosim_experiment>
