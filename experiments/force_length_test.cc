@@ -175,5 +175,31 @@ TEST(ForceLengthSpindle, CoarseCalibratedCurveHasTheExpectedShape) {
   EXPECT_GT(r.f_iso, 0.8 * bound);
 }
 
+// Read in the classic Ogden form, Table 1's matrix softens towards a loss of
+// strong ellipticity in compression (fem/ellipticity.h) and the passive
+// spindle folds at the belly surface next to the tendon near 0.67 L0 (the
+// CLI sweep, examples/README.md). Read as FEBio coefficients it stays
+// strongly elliptic and the shortened lengths are solved.
+TEST(ForceLengthSpindle, ShortenedLengthsSolveWithTheEllipticTable1Reading) {
+  const SpindleGeometry g = CoarseSpindle();  // n_belly 8, as the CLI coarse sweep
+  const double tau_max = CalibrateTauMax(410.7, SpindleBellyArea(g));
+  ForceLengthSetup s = SpindleSetup(g, tau_max, fem::OgdenConvention::kFebio);
+  s.activation = FastActivation();
+  const std::vector<double> stretches = {0.5, 0.6, 1.0};
+  const ForceLengthResult r = RunForceLength(s, stretches);
+  std::string notes;
+  for (const std::string& n : r.notes) notes += n + "\n";
+  ASSERT_TRUE(r.failed_stretches.empty()) << notes;
+  ASSERT_EQ(r.points.size(), 3u);
+  // Compressed: the clamped spindle pushes, more so when shorter.
+  EXPECT_LT(r.points[0].passive, r.points[1].passive);
+  EXPECT_LT(r.points[1].passive, 0.0);
+  // Fibre stretches there are mostly below l0 / L = 0.775, where the GWM
+  // stress is zero: little active force left (the study's curve is near 0
+  // at 0.5 too).
+  EXPECT_LT(std::abs(r.points[0].normalised), 0.05);
+  EXPECT_LT(std::abs(r.points[1].normalised), 0.2);
+}
+
 }  // namespace
 }  // namespace cosim::experiments

@@ -7,7 +7,9 @@
 # 2. Inverse kinematics of OpenSim's bone-pin shoulder abduction trial with
 #    cosim's Simbody IK, compared coordinate by coordinate with OpenSim's own
 #    IK result for the same trial.
-# 3. The study's force-length experiment (coarse, calibrated tau_max).
+# 3. The study's force-length experiment (coarse, calibrated tau_max), with
+#    Table 1's Ogden numbers read classically and as FEBio coefficients, after
+#    a strong-ellipticity check of both readings (cosim material check).
 # 4. The study's transverse-loading experiment (coarse).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -75,6 +77,19 @@ say "== 3. Force-length experiment of the study (coarse fusiform quarter model +
 if run_experiment examples/force_length/spindle_coarse.xml "$out/force_length" "$out/force_length.log"; then
   { grep -v "note:" "$out/force_length.log" | sed -n '1,24p'; grep -E "NOT CONVERGED" "$out/force_length.log" | cut -c1-110;
     grep -E "max \|FE" "$out/force_length.log"; } | sed 's/^/   /' | tee -a "$summary"
+fi
+say ""
+say "   Strong ellipticity of Table 1's muscle under both readings (cosim material check):"
+for reading in classic febio; do
+  rc=0
+  "$cosim" material check --preset muscle --ogden-convention "$reading" > "$out/material_check_$reading.txt" 2>&1 || rc=$?
+  if [ "$rc" != 0 ] && [ "$rc" != 3 ]; then say "   material check failed (exit $rc): see $out/material_check_$reading.txt"; fi
+  grep -E "^preset|fibre" "$out/material_check_$reading.txt" | sed 's/^/   /' | tee -a "$summary"
+done
+say "   The same sweep with the FEBio reading (strongly elliptic on those paths):"
+if run_experiment examples/force_length/spindle_coarse_febio.xml "$out/force_length_febio" "$out/force_length_febio.log"; then
+  { grep -v "note:" "$out/force_length_febio.log" | sed -n '4,5p;/stretch  active/,/^homogeneous/p' | grep -v '^homogeneous';
+    grep -E "NOT CONVERGED" "$out/force_length_febio.log" | cut -c1-110; } | sed 's/^/   /' | tee -a "$summary"
 fi
 say ""
 say "== 4. Transverse loading of the study (coarse half spindle, rigid cylinder indenter, 6-24 % of F_iso)"
