@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
 #include "cli/trial_options.h"
 #include "mocap/sto.h"
 #include "multibody/ik.h"
@@ -33,13 +34,7 @@ options:
 Output: OpenSim .mot (rotational coordinates in degrees, translations in metres).
 )";
 
-double ParseNumber(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d))
-    throw std::invalid_argument(flag + ": not a finite number: '" + v + "'");
-  return d;
-}
+double ParseNumber(const std::string& flag, const std::string& v) { return ParseFiniteNumber(flag, v); }
 
 void WriteErrorsCsv(const std::string& path, const multibody::IkResult& r) {
   FILE* f = std::fopen(path.c_str(), "w");

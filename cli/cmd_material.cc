@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
 #include "fem/ellipticity.h"
 #include "fem/io/problem.h"
 #include "fem/material.h"
@@ -41,13 +42,7 @@ Exit status: 0 strongly elliptic everywhere checked, 3 not strongly elliptic
 somewhere (ranges printed), 1 error, 2 usage error.
 )";
 
-double Number(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d))
-    throw std::invalid_argument(flag + ": not a finite number: '" + v + "'");
-  return d;
-}
+double Number(const std::string& flag, const std::string& v) { return ParseFiniteNumber(flag, v); }
 
 fem::OgdenConvention ParseConvention(const std::string& v) {
   if (v == "classic") return fem::OgdenConvention::kClassic;

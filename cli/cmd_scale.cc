@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
 #include "cli/trial_options.h"
 #include "multibody/scale.h"
 #include "multibody/trial.h"
@@ -31,13 +32,7 @@ options:
   --map TRIAL=MODEL         use trial marker TRIAL as model marker MODEL (repeatable)
 )";
 
-double Number(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d))
-    throw std::invalid_argument(flag + ": not a finite number: '" + v + "'");
-  return d;
-}
+double Number(const std::string& flag, const std::string& v) { return ParseFiniteNumber(flag, v); }
 
 std::vector<std::string> Split(const std::string& s, char sep) {
   std::vector<std::string> out;

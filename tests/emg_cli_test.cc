@@ -14,22 +14,15 @@
 #include <gtest/gtest.h>
 
 #include "mocap/sto.h"
+#include "tests/cli_test_util.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string OutDir(const std::string& name) {
-  const std::string d = std::string(COSIM_BINARY_DIR) + "/emg_cli_test/" + name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using cosim::test::Shell;
 
-int Shell(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+std::string OutDir(const std::string& name) { return cosim::test::FreshDir("emg_cli_test", name); }
 
 // fs = 2000 Hz, 4 s; burst of amplitude `amp` on [1, 3] s.
 void WriteBurstCsv(const std::string& path, const std::string& channel, double amp) {

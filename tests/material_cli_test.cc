@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -17,22 +19,13 @@ namespace fs = std::filesystem;
 const std::string kSource = COSIM_SOURCE_DIR;
 const std::string kExe = COSIM_EXE;
 
+using cosim::test::Shell;
+using cosim::test::Slurp;
+
 std::string OutDir() {
   const std::string d = std::string(COSIM_BINARY_DIR) + "/material_cli_test";
   fs::create_directories(d);
   return d;
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int Shell(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 TEST(MaterialCli, ClassicTable1MuscleIsReportedNotStronglyElliptic) {

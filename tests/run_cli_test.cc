@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "fem/reference_solutions.h"
+#include "tests/cli_test_util.h"
 
 namespace {
 
@@ -22,25 +23,10 @@ namespace fs = std::filesystem;
 const std::string kSource = COSIM_SOURCE_DIR;
 const std::string kExe = COSIM_EXE;
 
-std::string OutDir(const std::string& name) {
-  const std::string d = std::string(COSIM_BINARY_DIR) + "/run_cli_test/" + name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using cosim::test::Shell;
+using cosim::test::Slurp;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs a command line; returns the exit status.
-int Shell(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+std::string OutDir(const std::string& name) { return cosim::test::FreshDir("run_cli_test", name); }
 
 std::vector<double> LastCsvRow(const std::string& path) {
   std::ifstream in(path);
