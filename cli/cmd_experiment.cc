@@ -167,6 +167,14 @@ void ApplyConvention(const Options& o, experiments::ExperimentFile* f) {
   else if (o.ogden_convention == "abaqus") f->table1_reading = fem::OgdenConvention::kAbaqus;
 }
 
+// A CSV that a long run appends to point by point (removed when the full
+// output is written), so an interrupted run keeps the points it finished.
+std::ofstream OpenPartial(const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  return f;
+}
+
 // The experiment the command-line options describe.
 experiments::ExperimentFile FromOptions(const Options& o, const char* type) {
   experiments::ExperimentFile f;
@@ -205,8 +213,14 @@ int ForceLength(const Options& o, const experiments::ExperimentFile& file) {
   experiments::ForceLengthSetup setup = experiments::SpindleSetup(g, tau_max, file.table1_reading);
   setup.max_stretch_step = file.max_stretch_step;
   setup.activation = file.activation;
+  const std::string partial = o.out + "/force_length_spindle.partial.csv";
+  std::ofstream partial_log = OpenPartial(partial);
+  partial_log << "stretch,passive_N,total_N\n";
+  setup.point_log = &partial_log;
   const experiments::ForceLengthResult spindle = experiments::RunForceLength(setup, stretches);
   experiments::WriteForceLengthCsv(o.out + "/force_length_spindle.csv", spindle);
+  partial_log.close();
+  std::filesystem::remove(partial);  // the full CSV now holds every point
   experiments::WriteForceLengthPlot(o.out + "/force_length_spindle.svg", spindle,
                                     "Force-length, fusiform muscle (cosim FE) vs CEINMS Hill curves");
   const std::string s1 = Summary("spindle", spindle);
@@ -259,8 +273,13 @@ int Transverse(const Options& o, const experiments::ExperimentFile& file) {
   tee.copy = &progress;
   std::ostream out(&tee);
   ts.progress = &out;
+  const std::string partial = o.out + "/transverse.partial.csv";
+  std::ofstream partial_log = OpenPartial(partial);
+  ts.point_log = &partial_log;
   const experiments::TransverseResult r = experiments::RunTransverse(ts);
   experiments::WriteTransverseCsv(o.out + "/transverse.csv", r);
+  partial_log.close();
+  std::filesystem::remove(partial);  // transverse.csv now holds every point
   experiments::WriteTransversePlots(o.out + "/transverse_dF.svg", o.out + "/transverse_lift.svg", r);
   std::ostringstream s;
   s << r.elements << " Tet10 elements, " << r.nodes << " nodes, " << r.dofs << " dofs; " << r.seconds

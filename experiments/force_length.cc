@@ -126,6 +126,11 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
 
   ForceLengthResult res;
   const auto t0 = std::chrono::steady_clock::now();
+  auto log_point = [&](double l, double p, double t) {
+    if (!setup.point_log) return;
+    *setup.point_log << std::setprecision(10) << l << ',' << p << ',' << t << '\n';
+    setup.point_log->flush();
+  };
   std::string why[4];
   std::vector<fem::State> sd, su;  // passive states at each target (dynamic activation)
   const bool dyn = setup.dynamic_activation;
@@ -148,6 +153,7 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
         try {
           std::string note;
           (*total)[k] = ActivatedForce(setup, l, states[k], &res.steps, &note);
+          log_point(l, passive[k], (*total)[k]);
           if (!note.empty()) res.notes.push_back("stretch " + std::to_string(l) + ": " + note);
         } catch (const std::exception& e) {
           res.notes.push_back("stretch " + std::to_string(l) + ": activation failed: " + e.what());
@@ -173,6 +179,7 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
       try {
         const ForceLengthPoint q = RunIsometricPoint(setup, l);
         p = q.passive, t = q.total;
+        log_point(l, p, t);
         std::ostringstream s;
         s << "stretch " << l << ": from the stretch-then-activate fallback run";
         res.notes.push_back(s.str());
@@ -181,6 +188,8 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
         res.notes.push_back(std::string("stretch ") + std::to_string(l) + " NOT CONVERGED: " + e.what());
         return;
       }
+    } else if (!dyn) {
+      log_point(l, p, t);  // (dynamic points were logged as they were activated)
     }
     ForceLengthPoint q;
     q.stretch = l;

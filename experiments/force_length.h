@@ -74,6 +74,10 @@ struct ForceLengthSetup {
   // force reported here (>= 1 N), but above 1e-8 relative.
   double residual_tol = 1e-6;
   std::ostream* progress = nullptr;  // solver progress lines (not owned), or none
+  // If set (not owned): one CSV row "stretch,passive_N,total_N" per point,
+  // written and flushed as soon as that point is solved, so an interrupted
+  // sweep keeps what it finished (the CLI: DIR/force_length_spindle.partial.csv).
+  std::ostream* point_log = nullptr;
   // Activation protocol. false: quasi-static continuation (activation ramped
   // statically at L0, then the length branches at a = 1; fine while the
   // active stress is small against the matrix, e.g. the homogeneous cylinder

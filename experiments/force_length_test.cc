@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "experiments/muscle_geometry.h"
@@ -17,10 +19,32 @@ namespace {
 
 TEST(ForceLengthCylinder, MatchesClosedFormAtSeveralStretches) {
   CylinderGeometry g;  // 2 x 2 x 4 cells, Tet10
-  const ForceLengthSetup s = CylinderSetup(g, 0.3);
+  ForceLengthSetup s = CylinderSetup(g, 0.3);
+  std::ostringstream log;  // the incremental point log (one row per solved point)
+  s.point_log = &log;
   const std::vector<double> stretches = {0.7, 0.9, 1.0, 1.2, 1.4};
   const ForceLengthResult r = RunForceLength(s, stretches);
   ASSERT_EQ(r.points.size(), stretches.size());
+  {
+    std::istringstream rows(log.str());
+    std::string row;
+    int n = 0;
+    while (std::getline(rows, row)) {
+      double l = 0, passive = 0, total = 0;
+      char c1 = 0, c2 = 0;
+      std::istringstream(row) >> l >> c1 >> passive >> c2 >> total;
+      bool found = false;
+      for (const ForceLengthPoint& p : r.points)
+        if (std::abs(p.stretch - l) < 1e-12) {
+          found = true;
+          EXPECT_NEAR(passive, p.passive, 1e-8 * (1 + std::abs(p.passive))) << row;
+          EXPECT_NEAR(total, p.total, 1e-8 * (1 + std::abs(p.total))) << row;
+        }
+      EXPECT_TRUE(found) << row;
+      ++n;
+    }
+    EXPECT_EQ(n, static_cast<int>(stretches.size()));
+  }
   const fem::GwmActive law = std::get<fem::ActiveFiber>(s.model.materials[0].parts.back()).law;
   // Active force at stretch 1: tau(1) * reference area of the discrete quarter disk * 4.
   const double area = 4 * MeshVolume(s.model.mesh) / g.length;

@@ -17,6 +17,16 @@
 namespace cosim::experiments {
 namespace {
 
+constexpr const char* kTransverseCsvHeader =
+    "load_fraction,load_N,indentation_mm,passive_N,f_loaded_N,dF,lift_mm,contact_force_N,max_penetration_mm";
+
+void WriteTransverseRow(std::ostream& f, const TransversePoint& p) {
+  f << std::setprecision(8) << p.load_fraction << ',' << p.load << ',' << p.indentation << ','
+    << p.passive_force << ',' << p.f_loaded << ',' << p.dF << ',' << p.lift << ',' << p.contact_force
+    << ',' << p.max_penetration << '\n';
+}
+
+
 constexpr double kSymmetry = 2.0;  // full muscle / half model
 
 void Require(bool ok, const char* field, double v) {
@@ -103,6 +113,11 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
     m.fixed.back().dofs = {true, true, true};
     const ActivationOutcome a = ActivateDynamically(m, {}, rest, regions, 1.0, {"insertion"}, s.activation);
     res.f_iso = kSymmetry * a.reactions[0].z();
+    if (s.point_log) {
+      *s.point_log << std::setprecision(8) << "# F_iso = " << res.f_iso << " N (fully activated, no indenter)\n"
+                   << kTransverseCsvHeader << '\n';
+      s.point_log->flush();
+    }
     res.nodes = m.mesh.NumNodes() - 1;
     res.elements = m.mesh.NumElements();
     res.dofs = 3 * res.nodes;
@@ -198,6 +213,10 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
         << (a.polished ? ", polished" : ", NOT polished") << ")";
       Say(s, o.str());
       res.points.push_back(pt);
+      if (s.point_log) {
+        WriteTransverseRow(*s.point_log, pt);
+        s.point_log->flush();
+      }
     } catch (const std::exception& e) {
       std::ostringstream o;
       o << "load " << 100 * frac << " % F_iso NOT CONVERGED: " << e.what();
@@ -214,12 +233,8 @@ void WriteTransverseCsv(const std::string& path, const TransverseResult& r) {
   if (!f) throw std::runtime_error("cannot write " + path);
   f << std::setprecision(8);
   f << "# F_iso = " << r.f_iso << " N (fully activated, no indenter)\n";
-  f << "load_fraction,load_N,indentation_mm,passive_N,f_loaded_N,dF,lift_mm,contact_force_N,"
-       "max_penetration_mm\n";
-  for (const TransversePoint& p : r.points)
-    f << p.load_fraction << ',' << p.load << ',' << p.indentation << ',' << p.passive_force << ','
-      << p.f_loaded << ',' << p.dF << ',' << p.lift << ',' << p.contact_force << ','
-      << p.max_penetration << '\n';
+  f << kTransverseCsvHeader << '\n';
+  for (const TransversePoint& p : r.points) WriteTransverseRow(f, p);
   if (!f) throw std::runtime_error("error writing " + path);
 }
 

@@ -41,6 +41,10 @@ struct TransverseSetup {
   double indent_step = 1.0;            // displacement-controlled approach increment [mm]
   DynamicActivation activation;
   std::ostream* progress = nullptr;    // one line per phase (not owned), or none
+  // If set (not owned): a "# F_iso = ... N" line, then one CSV row per load
+  // point as soon as it is solved (the columns of WriteTransverseCsv), flushed,
+  // so an interrupted run keeps what it finished.
+  std::ostream* point_log = nullptr;
   void Validate() const;               // throws std::invalid_argument naming the field
 };
 

@@ -4,7 +4,9 @@
 // larger load, and the contracting muscle lifts the indenter.
 #include "experiments/transverse.h"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -42,9 +44,14 @@ TEST(Transverse, CoarseLoadsReduceTheForceMonotonically) {
   s.activation.dt = 2e-3;
   s.activation.ramp = 0.02;
   s.activation.settle_tol = 1e-3;
+  std::ostringstream log;  // incremental: F_iso line, header, one row per load
+  s.point_log = &log;
   const TransverseResult r = RunTransverse(s);
   for (const std::string& n : r.notes) ADD_FAILURE() << n;
   ASSERT_EQ(r.points.size(), 2u);
+  const std::string text = log.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2 + 2) << text;
+  EXPECT_EQ(text.rfind("# F_iso = ", 0), 0u) << text;
   EXPECT_GT(r.f_iso, 0.8 * 410.7);
   EXPECT_LT(r.f_iso, 410.7);
   for (const TransversePoint& p : r.points) {
