@@ -23,9 +23,10 @@
 // classic Ogden form, the muscle and tendon matrices have mu_2 alpha_2 < 0,
 // and f(x) = sum mu_k x^alpha_k decreases for x < ~0.87. The matrix then
 // loses strong ellipticity in plane-strain compression along the fibre below
-// a stretch of ~0.72, and (with the HGO fibres) in uniaxial tension along
-// the fibre above ~1.35. Read in the FEBio or Abaqus form it is strongly
-// elliptic over 0.4-1.6. `cosim material check` prints these scans.
+// a stretch of ~0.727, and in uniaxial tension along the fibre above ~1.356
+// (the lateral stretches fall below 0.86; the fibres do not help laterally).
+// Read in the FEBio or Abaqus form it is strongly elliptic on those paths
+// over 0.4-1.6. `cosim material check` prints these scans.
 //
 // Units: MPa (Q is a stiffness per unit reference area per unit strain).
 #pragma once

@@ -221,9 +221,8 @@ inline constexpr double kPresetBulkToShear = 1000.0;
 // as another code's coefficients (FromOgdenConvention): kFebio (c_i, mu0 =
 // 0.0456 MPa) or kAbaqus (mu_i, mu0 = 0.0913 MPa). The classic reading has
 // mu_2 alpha_2 < 0 and is not strongly elliptic in plane-strain compression
-// below a stretch of ~0.72 nor (with the fibres) in uniaxial fibre tension
-// above ~1.35; the FEBio and Abaqus readings are (fem/ellipticity.h,
-// fem/MATERIALS.md). K = 1000 mu0 of the reading used.
+// below a stretch of ~0.727 nor in uniaxial fibre tension above ~1.356; the
+// FEBio and Abaqus readings are there (fem/ellipticity.h, fem/MATERIALS.md). K = 1000 mu0 of the reading used.
 // Muscle: Ogden matrix (mu = 0.01522, 0.03846, 0.0376, -2e-5 MPa; alpha = 2,
 // -2, 4, -4; mu0 = 0.052 MPa) + HGO fibers (k1 = 0.17763 MPa, k2 = -0.16091)
 // + GWM active fiber stress with the given tau_max [MPa] (Kirchhoff measure).
