@@ -111,6 +111,9 @@ TEST(RunCliTest, SolverFailureExitsOneAndKeepsTheLastConvergedOutput) {
   const std::string summary = Slurp(out + "/o/summary.txt");
   EXPECT_NE(summary.find("FAILED"), std::string::npos) << summary;
   EXPECT_NE(summary.find("residual history"), std::string::npos) << summary;
+  // neo-Hookean stays strongly elliptic: the report says so for every element.
+  EXPECT_NE(summary.find("material at the last converged step: 0 of 6 elements not strongly elliptic"),
+            std::string::npos) << summary;
   EXPECT_TRUE(fs::exists(out + "/o/crush.pvd"));
   const std::vector<double> row = LastCsvRow(out + "/o/reactions_xmin.csv");
   ASSERT_EQ(row.size(), 7u);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "fem/element.h"
+#include "fem/ellipticity.h"
 #include "fem/io/logfile.h"
 #include "fem/io/vtu_writer.h"
 
@@ -246,6 +247,18 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
     for (double r : f.residual_history) s << " " << Fmt(r);
     s << "\n  the output of the last converged step (t = " << Fmt(sum.result.final_time)
       << " s) is kept\n";
+    // Is the material still strongly elliptic there? (A failure that no step
+    // size fixes is often a material or structural instability; see
+    // fem/ellipticity.h.) Skipped for very large meshes (about 1.3 ms per
+    // element here).
+    constexpr int kMaxCheckedElements = 20000;
+    if (state.u.allFinite() && mesh.NumElements() <= kMaxCheckedElements) {
+      const ModelEllipticity e = CheckModelEllipticity(solver, state, 100);
+      s << "  material at the last converged step: " << e.Describe(mesh.region_names) << "\n";
+      if (e.non_elliptic > 0)
+        s << "  (not strongly elliptic: the solution can localise whatever the step size; "
+             "`cosim material check --problem FILE`, fem/MATERIALS.md)\n";
+    }
   }
   if (mesh.NumNodes() > 0 && state.u.allFinite()) {
     int imax = 0;
