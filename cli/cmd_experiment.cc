@@ -46,8 +46,9 @@ force-length: fusiform muscle (quarter model, symmetry planes x = 0 and y = 0,
   --ogden-convention classic|febio|abaqus
                  how Table 1's Ogden numbers (muscle, tendon) are read; default:
                  the experiment file's, else classic. The classic reading is not
-                 strongly elliptic in strong compression and past ~1.36 in tension
-                 (`cosim material check`); febio is (all commands)
+                 strongly elliptic in plane-strain compression below 0.727 and in
+                 uniaxial tension above 1.356 (`cosim material check`); the febio
+                 reading is. For run, force-length and transverse.
 
 Exit status: 0 all points converged; 3 results written but some points did not
   converge (listed in DIR/summary.txt); 1 error; 2 bad usage.
