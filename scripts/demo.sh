@@ -88,7 +88,7 @@ for reading in classic febio; do
 done
 say "   The same sweep with the FEBio reading (strongly elliptic on those paths):"
 if run_experiment examples/force_length/spindle_coarse_febio.xml "$out/force_length_febio" "$out/force_length_febio.log"; then
-  { grep -v "note:" "$out/force_length_febio.log" | sed -n '4,5p;/stretch  active/,/^homogeneous/p' | grep -v '^homogeneous';
+  { grep -v "note:" "$out/force_length_febio.log" | awk '/^homogeneous/{exit} NR >= 4';
     grep -E "NOT CONVERGED" "$out/force_length_febio.log" | cut -c1-110; } | sed 's/^/   /' | tee -a "$summary"
 fi
 say ""
