@@ -64,7 +64,8 @@ std::vector<double> RunBranch(const ForceLengthSetup& s, double activation,
   if (!r.completed) {
     std::ostringstream msg;
     msg << branch << " branch (activation " << activation << ") stopped at t = " << r.final_time
-        << ": " << r.reason << "; at the last converged state (t = " << state.time
+        << " (stretch " << 1.0 + m.curves[c_disp](r.final_time) / s.rest_length << "): " << r.reason
+        << "; at the last converged state (t = " << state.time
         << "): " << fem::CheckModelEllipticity(solver, state).Describe(m.mesh.region_names);
     *failure = msg.str();
   }
