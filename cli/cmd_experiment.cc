@@ -8,10 +8,12 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
 #include "experiments/experiment_file.h"
 #include "experiments/force_length.h"
 #include "experiments/muscle_geometry.h"
@@ -68,16 +70,7 @@ transverse: transverse loading after Siebert et al. Half spindle (symmetry plane
 )";
 
 double ParseNumber(const std::string& opt, const std::string& v) {
-  size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(x))
-    throw std::invalid_argument("option " + opt + ": not a number: '" + v + "'");
-  return x;
+  return ParseFiniteNumber("option " + opt, v);
 }
 
 
@@ -89,7 +82,7 @@ struct Options {
   double area = -1;
   std::vector<double> loads;  // transverse: load fractions of F_iso
   std::string file;           // run: the experiment file
-  std::string ogden_convention;  // "" = the file's / classic
+  std::optional<fem::OgdenConvention> ogden_convention;  // unset: the file's (default classic)
 };
 
 Options Parse(const Args& args, size_t first) {
@@ -106,9 +99,11 @@ Options Parse(const Args& args, size_t first) {
     else if (a == "--tau-max") o.tau_max = ParseNumber(a, value());
     else if (a == "--area") o.area = ParseNumber(a, value());
     else if (a == "--ogden-convention") {
-      o.ogden_convention = value();
-      if (o.ogden_convention != "classic" && o.ogden_convention != "febio" && o.ogden_convention != "abaqus")
-        throw std::invalid_argument("option --ogden-convention: '" + o.ogden_convention + "' is not classic, febio or abaqus");
+      const std::string& v = value();
+      fem::OgdenConvention c = fem::OgdenConvention::kClassic;
+      if (!fem::ParseOgdenConvention(v, &c))
+        throw std::invalid_argument("option --ogden-convention: '" + v + "' is not classic, febio or abaqus");
+      o.ogden_convention = c;
     }
     else if (a == "--loads") {
       std::stringstream list(value());
@@ -163,9 +158,7 @@ std::string Cylinder(const Options& o, const experiments::ExperimentFile& file, 
 }
 
 void ApplyConvention(const Options& o, experiments::ExperimentFile* f) {
-  if (o.ogden_convention == "classic") f->table1_reading = fem::OgdenConvention::kClassic;
-  else if (o.ogden_convention == "febio") f->table1_reading = fem::OgdenConvention::kFebio;
-  else if (o.ogden_convention == "abaqus") f->table1_reading = fem::OgdenConvention::kAbaqus;
+  if (o.ogden_convention) f->table1_reading = *o.ogden_convention;
 }
 
 // A CSV that a long run appends to point by point (removed when the full

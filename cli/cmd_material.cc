@@ -45,9 +45,8 @@ somewhere (ranges printed), 1 error, 2 usage error.
 double Number(const std::string& flag, const std::string& v) { return ParseFiniteNumber(flag, v); }
 
 fem::OgdenConvention ParseConvention(const std::string& v) {
-  if (v == "classic") return fem::OgdenConvention::kClassic;
-  if (v == "febio") return fem::OgdenConvention::kFebio;
-  if (v == "abaqus") return fem::OgdenConvention::kAbaqus;
+  fem::OgdenConvention c = fem::OgdenConvention::kClassic;
+  if (fem::ParseOgdenConvention(v, &c)) return c;
   throw std::invalid_argument("--ogden-convention: '" + v + "' is not classic, febio or abaqus");
 }
 

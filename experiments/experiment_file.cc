@@ -117,10 +117,7 @@ ExperimentFile ReadExperimentFile(const std::string& path) {
       r.Allow(e, {"tau_max", "calibrate_force", "ogden_convention"});
       if (const char* c = e->Attribute("ogden_convention")) {
         const std::string v = c;
-        if (v == "classic") f.table1_reading = fem::OgdenConvention::kClassic;
-        else if (v == "febio") f.table1_reading = fem::OgdenConvention::kFebio;
-        else if (v == "abaqus") f.table1_reading = fem::OgdenConvention::kAbaqus;
-        else r.Fail(e->GetLineNum(), "<muscle> ogden_convention '" + v + "' is not classic, febio or abaqus");
+        if (!fem::ParseOgdenConvention(v, &f.table1_reading)) r.Fail(e->GetLineNum(), "<muscle> ogden_convention '" + v + "' is not classic, febio or abaqus");
       }
       if (e->Attribute("tau_max") && e->Attribute("calibrate_force"))
         r.Fail(e->GetLineNum(), "<muscle>: give tau_max or calibrate_force, not both");

@@ -203,8 +203,12 @@ TEST(Ellipticity, Table1ClassicReadingLosesEllipticityFebioReadingDoesNot) {
           ScanEllipticity(m, DeformationPath::kEquibiaxialAcrossFiber, 0.5, 1.5, 21);
       // (The muscle's soft matrix cannot carry the softening fibre: it loses
       // ellipticity there; the tendon's ten times stiffer matrix can.)
-      if (m.name == "muscle") EXPECT_FALSE(eb.boundaries.empty()) << ToString(reading);
-      if (!eb.boundaries.empty()) EXPECT_LT(eb.boundaries.back(), l_peak) << m.name << " " << ToString(reading);
+      if (m.name == "muscle") {
+        EXPECT_FALSE(eb.boundaries.empty()) << ToString(reading);
+      }
+      if (!eb.boundaries.empty()) {
+        EXPECT_LT(eb.boundaries.back(), l_peak) << m.name << " " << ToString(reading);
+      }
       EXPECT_TRUE(ScanEllipticity(m, DeformationPath::kEquibiaxialAcrossFiber, l_peak, 1.5, 21)
                       .elliptic_everywhere());
     }

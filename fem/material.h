@@ -102,6 +102,9 @@ inline Ogden FromFebio(const std::vector<double>& c, const std::vector<double>& 
 // The coefficients of `o` written in `convention` (inverse of the above).
 std::vector<double> OgdenCoefficients(const Ogden& o, OgdenConvention convention);
 const char* ToString(OgdenConvention convention);  // "classic", "abaqus", "febio"
+// The inverse of ToString (exact lower-case names): false (and *out
+// untouched) for any other name.
+bool ParseOgdenConvention(const std::string& name, OgdenConvention* out);
 
 // Holzapfel-Gasser-Ogden fiber family (uncoupled, isochoric I4_bar as in the
 // FEBio / LS-DYNA uncoupled laws):

@@ -142,4 +142,13 @@ const char* ToString(OgdenConvention convention) {
   return "?";
 }
 
+bool ParseOgdenConvention(const std::string& name, OgdenConvention* out) {
+  for (OgdenConvention c : {OgdenConvention::kClassic, OgdenConvention::kAbaqus, OgdenConvention::kFebio})
+    if (name == ToString(c)) {
+      *out = c;
+      return true;
+    }
+  return false;
+}
+
 }  // namespace cosim::fem

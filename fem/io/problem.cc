@@ -286,9 +286,7 @@ class CosimParser {
         OgdenConvention reading = OgdenConvention::kClassic;
         if (x_.Has(me, "ogden_convention")) {
           const std::string conv = Lower(x_.Str(me, "ogden_convention"));
-          if (conv == "febio") reading = OgdenConvention::kFebio;
-          else if (conv == "abaqus") reading = OgdenConvention::kAbaqus;
-          else if (conv != "classic")
+          if (!ParseOgdenConvention(conv, &reading))
             x_.Fail(me, "attribute 'ogden_convention': '" + conv + "' is not classic, abaqus or febio");
           if (preset == "aponeurosis") x_.Fail(me, "attribute 'ogden_convention' does not apply to the Yeoh aponeurosis preset");
         }
@@ -360,11 +358,8 @@ class CosimParser {
     if (kind == "ogden") {
       x_.CheckAttributes(pe, {"mu", "alpha", "c", "m", "convention"});
       const std::string conv = Lower(x_.Str(pe, "convention", "classic"));
-      OgdenConvention c;
-      if (conv == "classic") c = OgdenConvention::kClassic;
-      else if (conv == "abaqus") c = OgdenConvention::kAbaqus;
-      else if (conv == "febio") c = OgdenConvention::kFebio;
-      else x_.Fail(pe, "attribute 'convention': '" + conv + "' is not classic, abaqus or febio");
+      OgdenConvention c = OgdenConvention::kClassic;
+      if (!ParseOgdenConvention(conv, &c)) x_.Fail(pe, "attribute 'convention': '" + conv + "' is not classic, abaqus or febio");
       const std::vector<double> coef = x_.NumList(pe, "mu");
       const std::vector<double> expo = x_.NumList(pe, "alpha");
       try {
