@@ -55,7 +55,8 @@ void Strip(int n_along, int n_width, int n_thick, bool with_contact) {
   model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
   const int nx = static_cast<int>(model.mesh.node_sets.at("xmin").size());
   model.nodal_loads.push_back(NodalLoad{"xmin", Eigen::Vector3d(-T / nx, 0, 0), 0});
-  model.control.dt = model.control.dt_max = 0.04;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.04;
   Contact contact(model);
   const int s = contact.AddRigidSurface(
       MakeCylinderSurface({0, 1.0, -R}, Eigen::Vector3d::UnitY(), R, 4.0, 384, 8));
@@ -64,7 +65,7 @@ void Strip(int n_along, int n_width, int n_thick, bool with_contact) {
   p.slave_facet_set = "zmin";
   p.master_rigid = s;
   contact.AddPair(p);
-  Solver solver(model);
+  Solver solver(model, options);
   if (with_contact) solver.AddContributor(&contact);
   State state = State::Zero(model);
   int steps = 0, iters = 0;
@@ -125,7 +126,8 @@ void Hertz(const HertzCase& c) {
   model.fixed.push_back(FixedBc{"zmin", {true, true, true}});
   model.fixed.push_back(FixedBc{"xmin", {true, false, false}});
   model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
-  model.control.dt = model.control.dt_max = 1.0 / c.steps;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 1.0 / c.steps;
   Contact contact(model);
   RigidSurface sphere = c.cap > 0 ? MakeSphereCapSurface({0, 0, R}, R, {0, 0, -1}, c.cap, c.level)
                                   : MakeSphereSurface({0, 0, R}, R, c.level);
@@ -144,7 +146,7 @@ void Hertz(const HertzCase& c) {
   p.quadrature_level = c.quad_level;
   p.search_radius = c.search_radius;
   contact.AddPair(p);
-  Solver solver(model);
+  Solver solver(model, options);
   solver.AddContributor(&contact);
   State state = State::Zero(model);
   const double t0 = Now();

@@ -43,8 +43,9 @@ void RunSize(int n_cross, int n_axial, double stretch, int n_steps) {
   m.fixed = {{"zmin", {true, true, true}}};
   m.fixed.push_back({"zmax", {true, true, false}});
   m.prescribed = {{"zmax", 2, 60.0 * stretch, 0, {}}};
-  m.control.dt = m.control.dt_max = 1.0 / n_steps;
-  Solver solver(m);
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 1.0 / n_steps;
+  Solver solver(m, options);
   State st = State::Zero(m);
   int steps = 0;
   std::string methods;

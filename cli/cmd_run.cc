@@ -76,7 +76,7 @@ int RunRun(const Args& args) {
   const fem::Mesh& mesh = problem.model.mesh;
   std::printf("%s: %d %s elements, %d nodes, %zu materials, end time %g s\n", input.c_str(),
               mesh.NumElements(), mesh.element_type == fem::ElementType::kTet10 ? "tet10" : "tet4",
-              mesh.NumNodes(), problem.model.materials.size(), problem.model.control.end_time);
+              mesh.NumNodes(), problem.model.materials.size(), problem.options.step.end_time);
   std::fflush(stdout);
   fem::io::RunSummary sum;
   try {

@@ -26,7 +26,6 @@ fem::Model WithActivation(const fem::Model& model, const std::vector<std::string
   m.curves.push_back(curve);
   m.activations.clear();
   for (const std::string& r : regions) m.activations.push_back(fem::RegionActivation{r, 1.0, c});
-  m.control.must_points.clear();
   return m;
 }
 
@@ -45,7 +44,7 @@ ActivationOutcome ActivateDynamically(const fem::Model& model,
                                       const std::vector<fem::ForceContributor*>& contributors,
                                       const fem::State& start, const std::vector<std::string>& regions,
                                       double activation, const std::vector<std::string>& reaction_sets,
-                                      const DynamicActivation& p) {
+                                      const DynamicActivation& p, const fem::NewtonOptions& newton) {
   p.Validate();
   if (!(activation >= 0 && activation <= 1))
     throw std::invalid_argument("ActivateDynamically: activation must be in [0, 1], got " +
@@ -54,13 +53,17 @@ ActivationOutcome ActivateDynamically(const fem::Model& model,
   fem::Model md = WithActivation(model, regions, fem::LoadCurve{"activation", {t0, t0 + p.ramp}, {0.0, activation}});
   for (fem::Material& m : md.materials)
     if (!(m.density > 0)) m.density = p.density;
-  md.control.analysis = fem::Analysis::kDynamic;
-  md.control.newmark_gamma = p.gamma;
-  md.control.newmark_beta = 0.25 * (p.gamma + 0.5) * (p.gamma + 0.5);
-  md.control.end_time = t0 + p.ramp + p.hold_max;
   md.Validate();
+  fem::SolverOptions od;
+  od.analysis = fem::Analysis::kDynamic;
+  od.newton = newton;
+  od.newmark.gamma = p.gamma;
+  od.newmark.beta = 0.25 * (p.gamma + 0.5) * (p.gamma + 0.5);
+  od.step.end_time = t0 + p.ramp + p.hold_max;
+  od.step.dt = od.step.dt_max = p.dt;
+  od.step.dt_min = 1e-4 * p.dt;
 
-  fem::Solver sd(md);
+  fem::Solver sd(md, od);
   for (fem::ForceContributor* c : contributors) sd.AddContributor(c);
   ActivationOutcome out;
   fem::State& st = out.state;
@@ -90,7 +93,7 @@ ActivationOutcome ActivateDynamically(const fem::Model& model,
         continue;
       }
       ++out.steps;
-      if (rep.iterations <= md.control.easy_iterations) dt = std::min(p.dt, dt * 1.5);
+      if (rep.iterations <= od.step.easy_iterations) dt = std::min(p.dt, dt * 1.5);
       if (st.time >= ramp_end - 1e-12) {
         if (M.rows() != st.v.size()) M = sd.assembler().Mass();
         const double ke = 0.5 * st.v.dot(M * st.v);
@@ -113,9 +116,10 @@ ActivationOutcome ActivateDynamically(const fem::Model& model,
   // state (nearly unstable states have an indefinite tangent), hold longer
   // with a 1e4 times tighter settling tolerance and try once more.
   fem::Model ms = WithActivation(model, regions, fem::LoadCurve{"activation", {0.0, 1.0}, {activation, activation}});
-  ms.control.analysis = fem::Analysis::kStatic;
   ms.Validate();
-  fem::Solver ss(ms);
+  fem::SolverOptions os;
+  os.newton = newton;
+  fem::Solver ss(ms, os);
   for (fem::ForceContributor* c : contributors) ss.AddContributor(c);
   const fem::Solver* reacting = &sd;
   std::string why;

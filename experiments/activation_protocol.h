@@ -27,6 +27,7 @@
 
 #include "fem/force_contributor.h"
 #include "fem/model.h"
+#include "fem/solver_options.h"
 
 namespace cosim::experiments {
 
@@ -56,11 +57,12 @@ struct ActivationOutcome {
 // be constant from start.time on), ramps the activation of `regions` from 0
 // to `activation` and settles. `contributors` (contact) are added to both
 // solvers (not owned). Throws std::runtime_error naming the time and reason if
-// the dynamic run fails.
+// the dynamic run fails. newton: the nonlinear solver's options (method,
+// tolerances) for both the dynamic run and the static polish.
 ActivationOutcome ActivateDynamically(const fem::Model& model,
                                       const std::vector<fem::ForceContributor*>& contributors,
                                       const fem::State& start, const std::vector<std::string>& regions,
                                       double activation, const std::vector<std::string>& reaction_sets,
-                                      const DynamicActivation& p);
+                                      const DynamicActivation& p, const fem::NewtonOptions& newton = {});
 
 }  // namespace cosim::experiments

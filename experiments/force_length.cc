@@ -15,6 +15,13 @@
 namespace cosim::experiments {
 namespace {
 
+// The setup's Newton tolerance (relative residual; see ForceLengthSetup::residual_tol).
+fem::NewtonOptions Newton(const ForceLengthSetup& s) {
+  fem::NewtonOptions n;
+  n.tol.residual_tol = s.residual_tol;
+  return n;
+}
+
 // One continuation run: t in [0,1] activation 0 -> `activation` at L0, then
 // time 1 + k reaches targets[k]. Returns the full-muscle axial force [N] at
 // t = 1 (lambda = 1) followed by one value per target.
@@ -39,18 +46,17 @@ std::vector<double> RunBranch(const ForceLengthSetup& s, double activation,
   if (activation > 0)
     for (const std::string& region : s.active_regions)
       m.activations.push_back(fem::RegionActivation{region, 1.0, c_act});
-  m.control.analysis = fem::Analysis::kStatic;
-  m.control.end_time = 1.0 + n;
+  fem::SolverOptions o;
+  o.step.end_time = 1.0 + n;
   double dt = 0.25;
   if (max_jump > 0) dt = std::min(dt, s.max_stretch_step / max_jump);
-  m.control.dt = m.control.dt_max = dt;
-  m.control.dt_min = 1e-3 * dt;
-  m.control.residual_tol = s.residual_tol;
-  m.control.must_points.clear();
-  for (int k = 0; k <= n; ++k) m.control.must_points.push_back(1.0 + k);
+  o.step.dt = o.step.dt_max = dt;
+  o.step.dt_min = 1e-3 * dt;
+  o.newton.tol.residual_tol = s.residual_tol;
+  for (int k = 0; k <= n; ++k) o.step.must_points.push_back(1.0 + k);
   m.Validate();
 
-  fem::Solver solver(m);
+  fem::Solver solver(m, o);
   fem::State state = fem::State::Zero(m);
   std::vector<double> force(n + 1, std::nan(""));
   if (states) states->assign(n + 1, fem::State{});
@@ -78,7 +84,6 @@ fem::Model HeldAt(const ForceLengthSetup& s, double stretch) {
   const int c = static_cast<int>(m.curves.size());
   m.curves.push_back(fem::LoadCurve{"length", {0.0, 1.0}, {1.0, 1.0}});
   m.prescribed.push_back(fem::PrescribedBc{s.moving_set, 2, (stretch - 1.0) * s.rest_length, c, {}});
-  m.control.residual_tol = s.residual_tol;
   return m;
 }
 
@@ -87,7 +92,7 @@ double ActivatedForce(const ForceLengthSetup& s, double stretch, const fem::Stat
                       std::string* note) {
   const fem::Model m = HeldAt(s, stretch);
   const ActivationOutcome a =
-      ActivateDynamically(m, {}, passive, s.active_regions, 1.0, {s.moving_set}, s.activation);
+      ActivateDynamically(m, {}, passive, s.active_regions, 1.0, {s.moving_set}, s.activation, Newton(s));
   *steps += a.steps;
   if (!a.note.empty()) *note = a.note;
   return s.symmetry_factor * a.reactions[0].z();
@@ -230,15 +235,16 @@ ForceLengthPoint RunIsometricPoint(const ForceLengthSetup& s, double stretch) {
     for (const std::string& region : s.active_regions)
       m.activations.push_back(fem::RegionActivation{region, 1.0, c_act});
   const double end = s.dynamic_activation ? 1.0 : 2.0;
-  m.control.end_time = end;
+  fem::SolverOptions o;
+  o.step.end_time = end;
   double dt = 0.25;
   if (stretch != 1.0) dt = std::min(dt, s.max_stretch_step / std::abs(stretch - 1.0));
-  m.control.dt = m.control.dt_max = dt;
-  m.control.dt_min = 1e-3 * dt;
-  m.control.residual_tol = s.residual_tol;
-  m.control.must_points = {1.0, end};
+  o.step.dt = o.step.dt_max = dt;
+  o.step.dt_min = 1e-3 * dt;
+  o.newton.tol.residual_tol = s.residual_tol;
+  o.step.must_points = {1.0, end};
   m.Validate();
-  fem::Solver solver(m);
+  fem::Solver solver(m, o);
   fem::State state = fem::State::Zero(m);
   ForceLengthPoint p;
   p.stretch = stretch;

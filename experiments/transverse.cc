@@ -44,6 +44,14 @@ struct HalfModel {
   Eigen::Vector3d axis_point;  // indenter axis in the reference [mm]
 };
 
+// Static solver options of every phase: relative residual 1e-6 (see
+// ForceLengthSetup::residual_tol).
+fem::SolverOptions StaticOptions() {
+  fem::SolverOptions o;
+  o.newton.tol.residual_tol = 1e-6;
+  return o;
+}
+
 HalfModel MakeHalfModel(const TransverseSetup& s) {
   HalfModel h;
   fem::Model& m = h.model;
@@ -58,7 +66,6 @@ HalfModel MakeHalfModel(const TransverseSetup& s) {
              {"origin", {true, true, true}},
              {"insertion", {true, true, true}},
              {"indenter", {true, false, true}}};
-  m.control.residual_tol = 1e-6;  // relative; see ForceLengthSetup::residual_tol
   return h;
 }
 
@@ -111,7 +118,8 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
     fem::State rest = fem::State::Zero(m);
     // The pilot has no element and no contact here: fix it entirely.
     m.fixed.back().dofs = {true, true, true};
-    const ActivationOutcome a = ActivateDynamically(m, {}, rest, regions, 1.0, {"insertion"}, s.activation);
+    const ActivationOutcome a = ActivateDynamically(m, {}, rest, regions, 1.0, {"insertion"}, s.activation,
+                                                    StaticOptions().newton);
     res.f_iso = kSymmetry * a.reactions[0].z();
     if (s.point_log) {
       *s.point_log << std::setprecision(8) << "# F_iso = " << res.f_iso << " N (fully activated, no indenter)\n"
@@ -142,10 +150,9 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
       const double travel = 2.5 * s.geometry.belly_radius;  // largest approach [mm]
       md.curves.push_back(fem::LoadCurve{"approach", {0.0, 1.0}, {0.0, -travel}});
       md.prescribed.push_back(fem::PrescribedBc{"indenter", 1, 1.0, static_cast<int>(md.curves.size()) - 1, {}});
-      md.control.analysis = fem::Analysis::kStatic;
       md.Validate();
       fem::PilotContact pilot_d(md, contact.get(), h.pilot, {"lateral"});
-      fem::Solver sd(md);
+      fem::Solver sd(md, StaticOptions());
       sd.AddContributor(&pilot_d);
       fem::State st = fem::State::Zero(md);
       // Approach increments: indent_step until the indenter bears load, then
@@ -182,11 +189,10 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
       mf.curves.push_back(fem::LoadCurve{"hold", {0.0, 1.0}, {1.0, 1.0}});
       mf.nodal_loads.push_back(fem::NodalLoad{"indenter", Eigen::Vector3d(0, -half_load, 0),
                                               static_cast<int>(mf.curves.size()) - 1});
-      mf.control.analysis = fem::Analysis::kStatic;
       mf.Validate();
       fem::PilotContact pilot_f(mf, contact.get(), h.pilot, {"lateral"});
       {
-        fem::Solver sf(mf);
+        fem::Solver sf(mf, StaticOptions());
         sf.AddContributor(&pilot_f);
         const fem::StepReport rep = sf.Step(&st, 0.01);
         if (!rep.converged) throw std::runtime_error("switch to force control failed: " + rep.reason);
@@ -196,7 +202,8 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
       pt.indentation = -y_before;
       // Phase 2: full activation, load held.
       const ActivationOutcome a =
-          ActivateDynamically(mf, {&pilot_f}, st, regions, 1.0, {"insertion"}, s.activation);
+          ActivateDynamically(mf, {&pilot_f}, st, regions, 1.0, {"insertion"}, s.activation,
+                              StaticOptions().newton);
       pt.f_loaded = kSymmetry * a.reactions[0].z();
       pt.dF = (pt.f_loaded - res.f_iso) / res.f_iso;
       pt.lift = a.state.u(3 * h.pilot + 1) - y_before;

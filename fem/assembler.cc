@@ -29,30 +29,9 @@ Assembler::Assembler(const Model& model)
     v.erase(std::unique(v.begin(), v.end()), v.end());
   }
   BuildPattern();
-  // Greedy colouring: element e gets the smallest colour not used by any
-  // element sharing a node with it (node -> colours seen, as a bitset per node).
-  std::vector<std::vector<char>> node_colors(nn);
-  std::vector<int> color_of(ne, -1);
-  for (int e = 0; e < ne; ++e) {
-    const auto conn = mesh.Element(e);
-    int c = 0;
-    for (;; ++c) {
-      bool used = false;
-      for (int a : conn)
-        if (c < static_cast<int>(node_colors[a].size()) && node_colors[a][c]) {
-          used = true;
-          break;
-        }
-      if (!used) break;
-    }
-    color_of[e] = c;
-    for (int a : conn) {
-      if (static_cast<int>(node_colors[a].size()) <= c) node_colors[a].resize(c + 1, 0);
-      node_colors[a][c] = 1;
-    }
-    if (static_cast<int>(colors_.size()) <= c) colors_.resize(c + 1);
-    colors_[c].push_back(e);
-  }
+  elements_.resize(ne);
+  for (int e = 0; e < ne; ++e) elements_[e] = e;
+  BuildColors();
   // Fibers per quadrature point.
   if (!mesh.point_fiber.empty()) {
     if (mesh.point_fiber.size() != static_cast<size_t>(ne) * nqp_)
@@ -67,6 +46,47 @@ Assembler::Assembler(const Model& model)
     for (int e = 0; e < ne; ++e)
       for (int q = 0; q < nqp_; ++q) qp_fibers_[static_cast<size_t>(e) * nqp_ + q] = mesh.element_fiber[e];
   }
+}
+
+void Assembler::BuildColors() {
+  const Mesh& mesh = model_.mesh;
+  const int nn = mesh.NumNodes();
+  // Greedy colouring: element e gets the smallest colour not used by any
+  // element sharing a node with it (node -> colours seen, as a bitset per node).
+  std::vector<std::vector<char>> node_colors(nn);
+  colors_.clear();
+  for (int e : elements_) {
+    const auto conn = mesh.Element(e);
+    int c = 0;
+    for (;; ++c) {
+      bool used = false;
+      for (int a : conn)
+        if (c < static_cast<int>(node_colors[a].size()) && node_colors[a][c]) {
+          used = true;
+          break;
+        }
+      if (!used) break;
+    }
+    for (int a : conn) {
+      if (static_cast<int>(node_colors[a].size()) <= c) node_colors[a].resize(c + 1, 0);
+      node_colors[a][c] = 1;
+    }
+    if (static_cast<int>(colors_.size()) <= c) colors_.resize(c + 1);
+    colors_[c].push_back(e);
+  }
+}
+
+void Assembler::RestrictTo(const std::vector<int>& elements, const std::vector<char>& primary) {
+  if (primary.size() != elements.size())
+    throw std::invalid_argument("Assembler::RestrictTo: one primary flag per element needed");
+  for (int e : elements)
+    if (e < 0 || e >= model_.mesh.NumElements())
+      throw std::invalid_argument("Assembler::RestrictTo: element " + std::to_string(e) +
+                                  " is not in the mesh");
+  elements_ = elements;
+  primary_.assign(model_.mesh.NumElements(), 0);
+  for (size_t k = 0; k < elements.size(); ++k) primary_[elements[k]] = primary[k];
+  BuildColors();
 }
 
 void Assembler::BuildPattern() {
@@ -180,7 +200,7 @@ AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
       try {
         ComputeElement(in, K != nullptr, &out);
       } catch (const std::exception&) {  // a material rejected the state: never leave the loop
-        out.status = ElementStatus::kNotFinite;
+        out.status = ElementStatus::kNotFinite;  // (the message is recovered below)
       }
       if (out.status != ElementStatus::kOk) {
 #pragma omp critical
@@ -189,7 +209,7 @@ AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
         }
         continue;
       }
-      energy += out.energy;
+      if (primary_.empty() || primary_[e]) energy += out.energy;
       min_J = std::min(min_J, out.min_J);
       const auto conn = mesh.Element(e);
       for (int a = 0; a < npe_; ++a) f_int->segment<3>(3 * conn[a]) += out.f_int.segment<3>(3 * a);
@@ -214,8 +234,9 @@ AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
     ElementOutput out;
     try {
       ComputeElement(MakeInput(failed, u, element_activation[failed], X, ue), false, &out);
-    } catch (const std::exception&) {
+    } catch (const std::exception& ex) {
       out.status = ElementStatus::kNotFinite;
+      st.message = ex.what();
     }
     st.status = out.status;
     st.min_J = out.min_J;
@@ -230,7 +251,7 @@ SparseMatrix Assembler::Mass() const {
   const Eigen::MatrixXd Mref = ReferenceMassIntegrals(mesh.element_type);
   const int* outer = M.outerIndexPtr();
   double* values = M.valuePtr();
-  for (int e = 0; e < mesh.NumElements(); ++e) {
+  for (int e : elements_) {
     const double rho = model_.materials[model_.region_material[mesh.element_region[e]]].density;
     // Affine-element volume (6 |V| = det of the corner map).
     const double scale = rho * 6.0 * std::abs(SignedVolume(mesh, e));

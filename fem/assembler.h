@@ -26,6 +26,7 @@ struct AssemblyStatus {
   ElementStatus status = ElementStatus::kOk;
   double min_J = 1.0;
   double energy = 0.0;  // total stored energy [mJ]
+  std::string message;  // what the material or element said about the failure ("" if none)
 };
 
 class Assembler {
@@ -44,6 +45,11 @@ class Assembler {
   // Consistent mass matrix (density per material), same pattern [tonne].
   SparseMatrix Mass() const;
 
+  // Assemble (and Mass) only these elements (sorted, unique); the stored
+  // energy counts only those flagged primary (distributed runs: each element
+  // is assembled by every process it touches, its energy counted by one).
+  void RestrictTo(const std::vector<int>& elements, const std::vector<char>& primary);
+
   // Fiber per quadrature point of element e (nullptr when the mesh has none).
   const Eigen::Vector3d* ElementFibers(int e) const;
 
@@ -60,6 +66,7 @@ class Assembler {
 
  private:
   void BuildPattern();
+  void BuildColors();
 
   const Model& model_;
   int npe_;
@@ -67,6 +74,8 @@ class Assembler {
   int nqp_;
   SparseMatrix pattern_;
   std::vector<std::vector<int>> colors_;
+  std::vector<int> elements_;   // elements assembled (all by default)
+  std::vector<char> primary_;   // per element: energy counted here (empty = all)
   // block_offset_[e * npe * npe + a * npe + b]: offset of node a's rows within
   // the column(s) of node b (3 * position of a in b's neighbour list).
   std::vector<int> block_offset_;

@@ -298,8 +298,9 @@ void SetupPlaneBlock(PlaneBlock* b, ElementType type, bool augmented, int max_au
   b->model.surface_loads.push_back(SurfaceLoad{"zmax", Eigen::Vector3d::Zero(), pressure, 0});
   b->model.fixed.push_back(FixedBc{"xmin", {true, false, false}});
   b->model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
-  b->model.control.dt = b->model.control.dt_max = 0.5;
-  b->model.control.max_augmentations = max_aug;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.5;
+  options.newton.max_augmentations = max_aug;
   b->load = pressure * 4.0;
   b->contact = std::make_unique<Contact>(b->model);
   const int s = b->contact->AddRigidSurface(MakePlaneSurface({1, 1, 0}, {0, 0, 1}, 3.0, 2));
@@ -310,7 +311,7 @@ void SetupPlaneBlock(PlaneBlock* b, ElementType type, bool augmented, int max_au
   p.augmented = augmented;
   p.tolerance = 1e-7;
   b->contact->AddPair(p);
-  b->solver = std::make_unique<Solver>(b->model);
+  b->solver = std::make_unique<Solver>(b->model, options);
   b->solver->AddContributor(b->contact.get());
   b->state = State::Zero(b->model);
 }
@@ -338,8 +339,9 @@ TEST(Contact, BlockOnRigidPlaneTransmitsTheLoad) {
 double SphereIndentPenetration(int max_aug, double tol, int* augmentations, double* force) {
   Model model = MakeModel(MakeBox(4, 4, 2, 2.0, 2.0, 1.0), NeoHookeanMaterial(1.0, 10.0));
   model.fixed.push_back(FixedBc{"zmin", {true, true, true}});
-  model.control.dt = model.control.dt_max = 1.0;
-  model.control.max_augmentations = max_aug;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 1.0;
+  options.newton.max_augmentations = max_aug;
   Contact contact(model);
   RigidSurface sphere = MakeSphereSurface({1.0, 1.0, 4.0}, 3.0, 3);
   sphere.motion.translation = Eigen::Vector3d(0, 0, -0.1);
@@ -352,7 +354,7 @@ double SphereIndentPenetration(int max_aug, double tol, int* augmentations, doub
   p.augmented = true;
   p.tolerance = tol;
   contact.AddPair(p);
-  Solver solver(model);
+  Solver solver(model, options);
   solver.AddContributor(&contact);
   State state = State::Zero(model);
   *augmentations = 0;
@@ -422,7 +424,9 @@ double HalfLoadedBlockPenetration(int max_aug, double tol, int* augmentations) {
     if (xc < 1.0) top.push_back(f);
   }
   b.model.surface_loads[0].facet_set = "top_half";
-  b.model.control.dt = b.model.control.dt_max = 1.0;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 1.0;
+  options.newton.max_augmentations = max_aug;
   // Rebuild contact and solver on the edited model.
   b.contact = std::make_unique<Contact>(b.model);
   const int s = b.contact->AddRigidSurface(MakePlaneSurface({1, 1, 0}, {0, 0, 1}, 3.0, 2));
@@ -433,7 +437,7 @@ double HalfLoadedBlockPenetration(int max_aug, double tol, int* augmentations) {
   p.augmented = true;
   p.tolerance = tol;
   b.contact->AddPair(p);
-  b.solver = std::make_unique<Solver>(b.model);
+  b.solver = std::make_unique<Solver>(b.model, options);
   b.solver->AddContributor(b.contact.get());
   *augmentations = 0;
   const RunResult r = b.solver->Run(&b.state, [&](const State&, const StepReport& rep) {
@@ -465,7 +469,8 @@ TEST(Contact, AugmentedLagrangianShrinksPenetration) {
 TEST(Contact, RotatingRigidPlanePushesBlock) {
   Model model = MakeModel(MakeBox(3, 3, 3, 1.0, 1.0, 1.0), NeoHookeanMaterial(1.0, 10.0));
   model.fixed.push_back(FixedBc{"zmin", {true, true, true}});
-  model.control.dt = model.control.dt_max = 0.25;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.25;
   Contact contact(model);
   RigidSurface plane = MakePlaneSurface({1.0, 0.5, 0.5}, {-1, 0, 0}, 1.0, 3);
   plane.motion.center = Eigen::Vector3d(1.0, 0.5, 0.0);
@@ -479,7 +484,7 @@ TEST(Contact, RotatingRigidPlanePushesBlock) {
   p.master_rigid = s;
   p.penalty_factor = 30.0;
   contact.AddPair(p);
-  Solver solver(model);
+  Solver solver(model, options);
   solver.AddContributor(&contact);
   State state = State::Zero(model);
   int steps = 0;
@@ -523,7 +528,8 @@ TEST(Contact, NonMatchingPatchTestTransmitsUniformPressure) {
     model.fixed.push_back(FixedBc{"zmin", {false, false, true}});
     for (const char* set : {"xmin", "b_xmin"}) model.fixed.push_back(FixedBc{set, {true, false, false}});
     for (const char* set : {"ymin", "b_ymin"}) model.fixed.push_back(FixedBc{set, {false, true, false}});
-    model.control.dt = model.control.dt_max = 0.5;
+    SolverOptions options;
+    options.step.dt = options.step.dt_max = 0.5;
     Contact contact(model);
     ContactPairParams p;
     p.name = "interface";
@@ -533,7 +539,7 @@ TEST(Contact, NonMatchingPatchTestTransmitsUniformPressure) {
     p.penalty_factor = 100.0;
     p.quadrature_level = 1;
     contact.AddPair(p);
-    Solver solver(model);
+    Solver solver(model, options);
     solver.AddContributor(&contact);
     State state = State::Zero(model);
     const RunResult r = solver.Run(&state);
@@ -609,7 +615,8 @@ StripResult DragStripAroundCylinder(int n_along, int n_width, int n_thick, Conta
   model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
   const int nx = static_cast<int>(model.mesh.node_sets.at("xmin").size());
   model.nodal_loads.push_back(NodalLoad{"xmin", Eigen::Vector3d(-T / nx, 0, 0), 0});
-  model.control.dt = model.control.dt_max = 0.04;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.04;
   auto* contact = new Contact(model);
   *out_contact = contact;
   const int s = contact->AddRigidSurface(
@@ -619,7 +626,7 @@ StripResult DragStripAroundCylinder(int n_along, int n_width, int n_thick, Conta
   p.slave_facet_set = "zmin";
   p.master_rigid = s;
   contact->AddPair(p);
-  Solver solver(model);
+  Solver solver(model, options);
   solver.AddContributor(contact);
   State state = State::Zero(model);
   StripResult res;
@@ -675,7 +682,8 @@ HertzResult HertzIndentation(int n, int core, double core_len, double L, double 
   model.fixed.push_back(FixedBc{"zmin", {true, true, true}});
   model.fixed.push_back(FixedBc{"xmin", {true, false, false}});
   model.fixed.push_back(FixedBc{"ymin", {false, true, false}});
-  model.control.dt = model.control.dt_max = 1.0 / steps;
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 1.0 / steps;
   Contact contact(model);
   // Only the tip of a finely tessellated sphere (facet sagitta << d).
   RigidSurface sphere = MakeSphereCapSurface({0, 0, R}, R, {0, 0, -1}, 0.3, sphere_level);
@@ -690,7 +698,7 @@ HertzResult HertzIndentation(int n, int core, double core_len, double L, double 
   p.quadrature_level = 1;
   p.search_radius = 0.5;
   contact.AddPair(p);
-  Solver solver(model);
+  Solver solver(model, options);
   solver.AddContributor(&contact);
   State state = State::Zero(model);
   HertzResult h;

@@ -36,9 +36,10 @@ double TipDisplacement(ElementType type, int n) {
   m.fixed = {{"xmin", {true, true, true}}};
   const double area = 16.0 * 10.0;
   m.surface_loads = {{"xmax", Eigen::Vector3d(0, 320.0 / area, 0), 0.0, 0}};
-  m.control.dt = 0.1;
-  m.control.dt_max = 0.25;
-  Solver solver(m);
+  SolverOptions options;
+  options.step.dt = 0.1;
+  options.step.dt_max = 0.25;
+  Solver solver(m, options);
   State st = State::Zero(m);
   const RunResult r = solver.Run(&st);
   EXPECT_TRUE(r.completed) << r.reason;

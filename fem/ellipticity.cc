@@ -201,7 +201,7 @@ EllipticityScan ScanEllipticity(const Material& m, DeformationPath path, double 
 ModelEllipticity CheckModelEllipticity(const Solver& solver, const State& state, int directions) {
   const Mesh& mesh = solver.model().mesh;
   const int ne = mesh.NumElements();
-  const std::vector<double> act = solver.ElementActivation(state.time, {});
+  const std::vector<double> act = solver.AppliedElementActivation(state);
   std::vector<double> worst(ne);
 #pragma omp parallel for schedule(dynamic, 16)
   for (int e = 0; e < ne; ++e) {

@@ -62,9 +62,6 @@ void Model::Validate() const {
       throw std::invalid_argument("activation: region '" + a.region + "' is not in the mesh");
     CheckCurve(*this, a.curve, "activation of region '" + a.region + "'");
   }
-  if (!(control.dt > 0) || !(control.end_time > 0) || !(control.dt_min > 0) ||
-      control.dt_max < control.dt_min)
-    throw std::invalid_argument("step control: need 0 < dt_min <= dt_max, dt > 0, end_time > 0");
 }
 
 State State::Zero(const Model& m) {

@@ -81,30 +81,6 @@ struct RegionActivation {
   int curve = -1;
 };
 
-enum class Analysis { kStatic, kDynamic };
-
-struct StepControl {
-  Analysis analysis = Analysis::kStatic;
-  double end_time = 1.0;      // [s]
-  double dt = 0.1;            // initial step [s]
-  double dt_min = 1e-6;       // [s]
-  double dt_max = 0.1;        // [s]
-  int max_iterations = 25;    // Newton iterations per step
-  int easy_iterations = 6;    // grow dt after a step that needed at most this many
-                              // Newton iterations per augmented-Lagrangian pass
-  double growth = 1.5;        // dt growth factor after easy steps
-  double cutback = 0.5;       // dt factor after a failed step
-  double residual_tol = 1e-8; // relative force-residual norm
-  double energy_tol = 1e-12;  // relative energy norm |du . R|
-  double displacement_tol = 1e-8;  // relative increment norm
-  bool line_search = true;
-  int max_augmentations = 10;  // augmented-Lagrangian passes per step (contact)
-  // Newmark (dynamic): average acceleration by default (unconditionally stable).
-  double newmark_beta = 0.25;
-  double newmark_gamma = 0.5;
-  std::vector<double> must_points;  // times the stepper must land on (outputs)
-};
-
 struct Model {
   Mesh mesh;
   std::vector<Material> materials;
@@ -116,7 +92,6 @@ struct Model {
   std::vector<SurfaceLoad> surface_loads;
   std::vector<RigidAttachment> rigid;
   std::vector<RegionActivation> activations;
-  StepControl control;
 
   double Curve(int index, double t) const { return index < 0 ? 1.0 : curves.at(index)(t); }
   // Throws std::invalid_argument naming the field if anything refers to a
@@ -124,12 +99,18 @@ struct Model {
   void Validate() const;
 };
 
-// Solution state: a copyable value.
+// Solution state: a copyable value (everything a run needs to continue).
 struct State {
   double time = 0.0;
   Eigen::VectorXd u;  // nodal displacements, 3 per node [mm]
   Eigen::VectorXd v;  // velocities [mm/s] (dynamic)
   Eigen::VectorXd a;  // accelerations [mm/s^2] (dynamic)
+  // The previous converged step (displacement predictor): u at time - dt_prev.
+  Eigen::VectorXd u_prev;  // empty before the first step [mm]
+  double dt_prev = 0.0;    // [s]
+  // Activation applied per region in the step that produced this state
+  // (empty: the model's curves at `time`).
+  std::vector<double> region_activation;
   static State Zero(const Model& m);
 };
 

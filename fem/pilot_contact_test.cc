@@ -98,11 +98,12 @@ TEST(PilotContact, LoadControlledPlateCompressesBlockAsClosedForm) {
                {"zmin", {false, false, true}}, {"plate", {true, true, false}}};
     const double F = 1.2;  // [N] on 4 mm^2: nominal stress 0.3 MPa (mu = 1)
     m.nodal_loads.push_back(NodalLoad{"plate", Eigen::Vector3d(0, 0, -F), 0});
-    m.control.dt = m.control.dt_max = 0.25;
-    m.control.end_time = 1.0;
+    SolverOptions options;
+    options.step.dt = options.step.dt_max = 0.25;
+    options.step.end_time = 1.0;
     // Stabilization ~1e-3 of the penalty stiffness x area.
     PilotContact pc(m, b.contact.get(), b.pilot, {"zmax"}, 1e-3 * 100.0 * 3.0 / 0.5 * 4.0);
-    Solver solver(m);
+    Solver solver(m, options);
     solver.AddContributor(&pc);
     State state = State::Zero(m);
     const RunResult r = solver.Run(&state);

@@ -1,15 +1,23 @@
-// Nonlinear solver: Newton-Raphson with line search, quasi-static or implicit
-// dynamic (Newmark) time stepping with automatic cut-back and growth.
+// The FE solver: one object over the parts that do the work.
+//
+//   ResidualOperator  f_int(u), K(u), loads, constraints  (fem/residual_operator.h)
+//   TimeIntegrator    quasi-static or Newmark             (fem/time_integrator.h)
+//   NonlinearSolver   Newton / modified Newton / BFGS     (fem/nonlinear_solver.h)
+//   LinearBackend     CHOLMOD, or a registered backend    (fem/linear_solver.h)
+//   StepController    cut-back and growth over a run      (fem/step_controller.h)
 //
 // Step(): one time step from `state` to t + dt. On failure it leaves `state`
 // unchanged and returns a report that says why (element inverted, residual
 // history, linear solver failure). Run(): the whole analysis of
-// Model::control, calling the observer after each converged step (so results
-// are written incrementally) and at the end returning a RunResult.
+// SolverOptions::step, calling the observer after each converged step (so
+// results are written incrementally) and at the end returning a RunResult.
+// The model is never copied or changed: another policy is another Solver
+// with other SolverOptions over the same Model.
 #pragma once
 
 #include <functional>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -20,45 +28,13 @@
 #include "fem/force_contributor.h"
 #include "fem/linear_solver.h"
 #include "fem/model.h"
+#include "fem/nonlinear_solver.h"
+#include "fem/residual_operator.h"
+#include "fem/solver_options.h"
+#include "fem/step_controller.h"
+#include "fem/time_integrator.h"
 
 namespace cosim::fem {
-
-// What the caller may impose on a step besides the model's own curves.
-struct StepInputs {
-  // Per rigid attachment (same order as Model::rigid): the pose at the END of
-  // the step; std::nullopt = use the attachment's RigidMotion.
-  std::vector<std::optional<Eigen::Isometry3d>> rigid_poses;
-  // Per mesh region: activation at the end of the step; NaN = use the model's
-  // RegionActivation curves (or 0 if none).
-  std::vector<double> region_activation;
-};
-
-struct StepReport {
-  bool converged = false;
-  double time = 0.0;          // end time of the attempted step [s]
-  double dt = 0.0;            // [s]
-  int iterations = 0;
-  std::string reason;         // why it failed ("" if converged)
-  int element = -1;           // failed element (0-based), -1 if none
-  double min_J = 1.0;         // smallest det F seen in the last assembly
-  std::vector<double> residual_history;  // free-dof residual norm per iteration [N]
-  std::string linear_method;  // last linear solver path
-  int augmentations = 0;      // augmented-Lagrangian passes taken
-  double assemble_seconds = 0, factor_seconds = 0, solve_seconds = 0, analyze_seconds = 0;
-  double energy = 0.0;        // stored energy at the end [mJ]
-};
-
-struct RunResult {
-  bool completed = false;
-  double final_time = 0.0;
-  int steps = 0;
-  int failed_attempts = 0;
-  std::string reason;          // why it stopped early
-  StepReport last_failure;     // the last failed attempt, if any
-  // Totals over all attempts, failed ones included.
-  int iterations = 0;
-  double assemble_seconds = 0, factor_seconds = 0, solve_seconds = 0, analyze_seconds = 0;
-};
 
 struct Reaction {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   // sum of reactions on the node set [N]
@@ -67,51 +43,55 @@ struct Reaction {
 
 class Solver {
  public:
-  explicit Solver(const Model& model);
+  // Throws std::invalid_argument if the model or the options are invalid
+  // (naming the field), or the linear backend is unknown. comm: distributed
+  // runs (not owned); nullptr for one process.
+  explicit Solver(const Model& model, const SolverOptions& options = {},
+                  const Communicator* comm = nullptr);
 
   // Extra force terms (contact); not owned, must outlive the solver.
-  void AddContributor(ForceContributor* c) { contributors_.push_back(c); }
+  void AddContributor(ForceContributor* c) { op_.AddContributor(c); }
 
+  // Throws std::invalid_argument for wrongly sized or non-finite inputs.
   StepReport Step(State* state, double dt, const StepInputs& inputs = {});
 
-  using Observer = std::function<void(const State&, const StepReport&)>;
-  RunResult Run(State* state, const Observer& observer = {}, std::ostream* progress = nullptr);
+  using Observer = StepObserver;
+  // inputs: the inputs of each step at its end time (default: none, the
+  // model's own curves and motions).
+  RunResult Run(State* state, const Observer& observer = {}, std::ostream* progress = nullptr,
+                const InputsAt& inputs = {});
 
   // Reaction (force the constraints exert on the body) on a node set at the
   // last converged state, moment about point p_W [mm] (current positions).
+  // Throws std::invalid_argument for an unknown node set.
   Reaction ReactionOn(const std::string& node_set, const State& state,
                       const Eigen::Vector3d& p_W = Eigen::Vector3d::Zero()) const;
 
   // Element activations the model's curves give at time t (overrides applied).
   std::vector<double> ElementActivation(double t, const StepInputs& inputs) const;
+  // The activation applied in `state` (the inputs of the step that produced
+  // it; the model's curves at state.time if none were recorded).
+  std::vector<double> AppliedElementActivation(const State& state) const;
 
-  const Assembler& assembler() const { return assembler_; }
-  const Model& model() const { return model_; }
+  const Assembler& assembler() const { return op_.assembler(); }
+  const Model& model() const { return op_.model(); }
+  const SolverOptions& options() const { return options_; }
+  const ResidualOperator& residual_operator() const { return op_; }
+  const LinearBackend& linear() const { return nl_.linear(); }
   // Internal force at the last converged state (3 per node) [N].
   const Eigen::VectorXd& internal_force() const { return f_int_; }
   // External force at the last converged state [N].
   const Eigen::VectorXd& external_force() const { return f_ext_; }
 
  private:
-  Eigen::VectorXd ExternalForce(double t) const;
-  // Prescribed values u_c(t) of constrained dofs (NaN for free dofs).
-  Eigen::VectorXd PrescribedValues(double t, const StepInputs& inputs) const;
+  // M a0 = f_ext(0) - f_int(u0) on the free dofs (dynamic runs).
+  bool InitialAcceleration(State* state, std::string* why);
 
-  // Element assembly plus contributors (update_contributors: new active sets).
-  AssemblyStatus AssembleAll(const Eigen::VectorXd& u, double t, const std::vector<double>& act,
-                             bool update_contributors, Eigen::VectorXd* f_int, SparseMatrix* K);
-
-  const Model& model_;
-  Assembler assembler_;
-  std::vector<ForceContributor*> contributors_;
-  bool symmetric_ = true;     // false if a material has an unsymmetric tangent
-  LinearSolver linear_;
-  SparseMatrix K_;
-  SparseMatrix M_;            // mass (dynamic analyses)
-  std::vector<char> constrained_;
+  SolverOptions options_;
+  ResidualOperator op_;
+  TimeIntegrator ti_;
+  NonlinearSolver nl_;
   Eigen::VectorXd f_int_, f_ext_, inertia_;
-  double eta_du_norm_ = 0.0;
-  double force_floor_ = 0.0;  // absolute residual scale [N]  // size of the last Newton update [mm]
 };
 
 }  // namespace cosim::fem

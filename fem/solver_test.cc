@@ -48,8 +48,9 @@ TEST(SolverTest, PatchTestReproducesHomogeneousDeformation) {
       for (int n : bnodes) bc.node_values.push_back(((F - Eigen::Matrix3d::Identity()) * model.mesh.nodes[n])(d));
       model.prescribed.push_back(bc);
     }
-    model.control.dt = model.control.dt_max = 0.25;
-    Solver solver(model);
+    SolverOptions options;
+    options.step.dt = options.step.dt_max = 0.25;
+    Solver solver(model, options);
     State state = State::Zero(model);
     const RunResult r = solver.Run(&state);
     ASSERT_TRUE(r.completed) << r.reason;
@@ -67,8 +68,9 @@ TEST(SolverTest, NearlyIncompressibleUniaxialMatchesClosedForm) {
   Model model = MakeModel(mesh, NeoHookeanMaterial(mu, K));
   model.fixed = {{"xmin", {true, false, false}}, {"ymin", {false, true, false}}, {"zmin", {false, false, true}}};
   model.prescribed = {{"xmax", 0, l - 1.0, 0, {}}};
-  model.control.dt = model.control.dt_max = 0.1;
-  Solver solver(model);
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.1;
+  Solver solver(model, options);
   State state = State::Zero(model);
   const RunResult r = solver.Run(&state);
   ASSERT_TRUE(r.completed) << r.reason;
@@ -106,8 +108,9 @@ TEST(SolverTest, AttachedEndRotated90DegreesIsExactRigidMotion) {
   bone.motion.translation = Eigen::Vector3d(1.0, 2.0, 3.0);
   bone.motion.translation_curve = {0, 0, 0};
   model.rigid = {bone};
-  model.control.dt = model.control.dt_max = 0.1;
-  Solver solver(model);
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.1;
+  Solver solver(model, options);
   State state = State::Zero(model);
   const RunResult r = solver.Run(&state);
   ASSERT_TRUE(r.completed) << r.reason;
@@ -133,8 +136,9 @@ TEST(SolverTest, TorsionReactionsAreInEquilibrium) {
   top.motion.angle_scale = M_PI / 2;
   top.motion.angle_curve = 0;
   model.rigid = {top};
-  model.control.dt = model.control.dt_max = 0.1;
-  Solver solver(model);
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 0.1;
+  Solver solver(model, options);
   State state = State::Zero(model);
   const RunResult r = solver.Run(&state);
   ASSERT_TRUE(r.completed) << r.reason;
@@ -157,10 +161,11 @@ TEST(SolverTest, DynamicStepLoadOvershootsToTwiceStatic) {
   const double stress = 1e-4 * E;
   model.surface_loads = {{"zmax", Eigen::Vector3d(0, 0, stress), 0.0, -1}};
   const double c = std::sqrt(E / rho), T = 4 * L / c;  // fundamental period
-  model.control.analysis = Analysis::kDynamic;
-  model.control.end_time = 0.6 * T;
-  model.control.dt = model.control.dt_max = T / 400;
-  Solver solver(model);
+  SolverOptions options;
+  options.analysis = Analysis::kDynamic;
+  options.step.end_time = 0.6 * T;
+  options.step.dt = options.step.dt_max = T / 400;
+  Solver solver(model, options);
   State state = State::Zero(model);
   const int tip = model.mesh.node_sets.at("zmax").front();
   double peak = 0;
@@ -177,9 +182,10 @@ TEST(SolverTest, ImpossibleStepReportsFailureAndKeepsState) {
   Model model = MakeModel(mesh, NeoHookeanMaterial(1.0, 10.0));
   model.fixed = {{"zmin", {true, true, true}}};
   model.prescribed = {{"zmax", 2, -3.0, 0, {}}};  // push the top through the bottom
-  model.control.dt = model.control.dt_max = 1.0;
-  model.control.dt_min = 0.3;
-  Solver solver(model);
+  SolverOptions options;
+  options.step.dt = options.step.dt_max = 1.0;
+  options.step.dt_min = 0.3;
+  Solver solver(model, options);
   State state = State::Zero(model);
   const RunResult r = solver.Run(&state);
   EXPECT_FALSE(r.completed);

@@ -15,9 +15,10 @@ namespace {
 TEST(StepGrowth, AugmentedContactStepsGrow) {
   Model m = test_models::MakeModel(MakeBox(4, 4, 2, 2.0, 2.0, 1.0), test_models::NeoHookeanMaterial(1.0, 10.0));
   m.fixed.push_back(FixedBc{"zmin", {true, true, true}});
-  m.control.dt = 0.05;
-  m.control.dt_max = 1.0;
-  m.control.end_time = 1.0;
+  SolverOptions options;
+  options.step.dt = 0.05;
+  options.step.dt_max = 1.0;
+  options.step.end_time = 1.0;
   Contact contact(m);
   RigidSurface sphere = MakeSphereSurface({1.0, 1.0, 4.0}, 3.0, 3);
   sphere.motion.translation = Eigen::Vector3d(0, 0, -0.1);
@@ -29,7 +30,7 @@ TEST(StepGrowth, AugmentedContactStepsGrow) {
   p.augmented = true;
   p.tolerance = 1e-6;
   contact.AddPair(p);
-  Solver solver(m);
+  Solver solver(m, options);
   solver.AddContributor(&contact);
   State state = State::Zero(m);
   int augmented_steps = 0;

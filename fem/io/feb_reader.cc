@@ -555,7 +555,7 @@ class FebParser {
 
   // ------------------------------------------------------------------- Control
   void SetControl(int steps, double dt, double dtmin, double dtmax, int opt_iter) {
-    StepControl& c = p_.model.control;
+    StepControl& c = p_.options.step;
     c.end_time = steps * dt;
     c.dt = dt;
     c.dt_max = dtmax > 0 ? dtmax : dt;
@@ -578,9 +578,9 @@ class FebParser {
       const std::string n = e->Name();
       if (n == "analysis") {
         std::string a = Lower(x_.Has(e, "type") ? x_.Str(e, "type") : x_.Text(e));
-        if (a == "static") p_.model.control.analysis = Analysis::kStatic;
+        if (a == "static") p_.options.analysis = Analysis::kStatic;
         else if (a == "dynamic") {
-          p_.model.control.analysis = Analysis::kDynamic;
+          p_.options.analysis = Analysis::kDynamic;
           Warn(e, "DYNAMIC: cosim uses Newmark average acceleration (beta 0.25, gamma 0.5)");
         } else x_.Fail(e, "analysis '" + a + "' is not supported (STATIC, DYNAMIC)");
       } else if (n == "time_steps") {

@@ -66,7 +66,7 @@ std::string WriteFeb(const Mesh& mesh, const std::string& material, const std::s
 }
 
 Eigen::VectorXd Solve(const Problem& p) {
-  Solver solver(p.model);
+  Solver solver(p.model, p.options);
   State s = State::Zero(p.model);
   const RunResult r = solver.Run(&s);
   EXPECT_TRUE(r.completed) << r.reason;
@@ -123,11 +123,11 @@ TEST(FebReaderTest, UniaxialExampleMatchesTheXmlExample) {
   EXPECT_EQ(pf.model.mesh.element_type, ElementType::kTet10);
   EXPECT_EQ(pf.log_records.size(), 3u);
   EXPECT_EQ(pf.logfile, "uniaxial_block.log");
-  EXPECT_DOUBLE_EQ(pf.model.control.end_time, 1.0);
-  EXPECT_DOUBLE_EQ(pf.model.control.dt_max, 0.1);
-  EXPECT_DOUBLE_EQ(pf.model.control.dt_min, 1e-4);
+  EXPECT_DOUBLE_EQ(pf.options.step.end_time, 1.0);
+  EXPECT_DOUBLE_EQ(pf.options.step.dt_max, 0.1);
+  EXPECT_DOUBLE_EQ(pf.options.step.dt_min, 1e-4);
   const Problem px = ReadProblem(kExamples + "uniaxial_block.xml");
-  Solver sf(pf.model), sx(px.model);
+  Solver sf(pf.model, pf.options), sx(px.model, px.options);
   State uf = State::Zero(pf.model), ux = State::Zero(px.model);
   ASSERT_TRUE(sf.Run(&uf).completed);
   ASSERT_TRUE(sx.Run(&ux).completed);
@@ -161,7 +161,7 @@ TEST(FebReaderTest, OgdenFebioParametersGiveFebioUniaxialStress) {
   EXPECT_DOUBLE_EQ(og.alpha[1], -2.0);
   EXPECT_EQ(p.model.materials[0].volumetric.form, Volumetric::Form::kLogSquared);
 
-  Solver solver(p.model);
+  Solver solver(p.model, p.options);
   State s = State::Zero(p.model);
   ASSERT_TRUE(solver.Run(&s).completed);
   // Current lateral stretch from the corner (1,1,1); axial Cauchy stress from the reaction.

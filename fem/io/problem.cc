@@ -60,8 +60,8 @@ class CosimParser {
     const int version = x_.Int(root, "version");
     if (version != 1) x_.Fail(root, "version " + std::to_string(version) + " is not supported (1)");
     x_.CheckChildren(root, {"mesh", "generate", "element", "materials", "regions", "fibers",
-                            "load_curves", "boundary", "activation", "step", "output",
-                            "reactions", "contact"});
+                            "load_curves", "boundary", "activation", "step", "linear_solver",
+                            "output", "reactions", "contact"});
     p_.source = x_.source();
     Model& m = p_.model;
 
@@ -111,6 +111,7 @@ class CosimParser {
          a = a->NextSiblingElement("activation"))
       ParseActivation(a);
     if (const XMLElement* s = root->FirstChildElement("step")) ParseStep(s);
+    if (const XMLElement* l = root->FirstChildElement("linear_solver")) ParseLinearSolver(l);
     if (const XMLElement* o = root->FirstChildElement("output")) ParseOutput(o);
     for (const XMLElement* r = root->FirstChildElement("reactions"); r;
          r = r->NextSiblingElement("reactions"))
@@ -688,35 +689,71 @@ class CosimParser {
     x_.CheckAttributes(s, {"analysis", "end_time", "dt", "dt_min", "dt_max", "max_iterations",
                            "easy_iterations", "growth", "cutback", "residual_tol",
                            "energy_tol", "displacement_tol", "line_search", "newmark_beta",
-                           "newmark_gamma"});
-    StepControl& c = p_.model.control;
+                           "newmark_gamma", "method", "predictor", "max_updates",
+                           "max_condition", "reuse_factorization", "max_augmentations"});
+    SolverOptions& o = p_.options;
+    StepControl& c = o.step;
+    NewtonOptions& n = o.newton;
     const std::string an = Lower(x_.Str(s, "analysis", "static"));
-    if (an == "static") c.analysis = Analysis::kStatic;
-    else if (an == "dynamic") c.analysis = Analysis::kDynamic;
+    if (an == "static") o.analysis = Analysis::kStatic;
+    else if (an == "dynamic") o.analysis = Analysis::kDynamic;
     else x_.Fail(s, "attribute 'analysis': '" + an + "' is not static or dynamic");
     c.end_time = x_.Num(s, "end_time", c.end_time);
     c.dt = x_.Num(s, "dt", c.dt);
     c.dt_max = x_.Num(s, "dt_max", std::max(c.dt, c.dt_max));
     c.dt_min = x_.Num(s, "dt_min", std::min(c.dt_min, c.dt));
-    c.max_iterations = x_.Int(s, "max_iterations", c.max_iterations);
+    n.max_iterations = x_.Int(s, "max_iterations", n.max_iterations);
     c.easy_iterations = x_.Int(s, "easy_iterations", c.easy_iterations);
     c.growth = x_.Num(s, "growth", c.growth);
     c.cutback = x_.Num(s, "cutback", c.cutback);
-    c.residual_tol = x_.Num(s, "residual_tol", c.residual_tol);
-    c.energy_tol = x_.Num(s, "energy_tol", c.energy_tol);
-    c.displacement_tol = x_.Num(s, "displacement_tol", c.displacement_tol);
-    c.line_search = x_.Bool(s, "line_search", c.line_search);
-    c.newmark_beta = x_.Num(s, "newmark_beta", c.newmark_beta);
-    c.newmark_gamma = x_.Num(s, "newmark_gamma", c.newmark_gamma);
+    n.tol.residual_tol = x_.Num(s, "residual_tol", n.tol.residual_tol);
+    n.tol.energy_tol = x_.Num(s, "energy_tol", n.tol.energy_tol);
+    n.tol.displacement_tol = x_.Num(s, "displacement_tol", n.tol.displacement_tol);
+    n.line_search = x_.Bool(s, "line_search", n.line_search);
+    n.max_augmentations = x_.Int(s, "max_augmentations", n.max_augmentations);
+    o.newmark.beta = x_.Num(s, "newmark_beta", o.newmark.beta);
+    o.newmark.gamma = x_.Num(s, "newmark_gamma", o.newmark.gamma);
+    try {
+      if (x_.Has(s, "method")) n.method = ParseNonlinearMethod(Lower(x_.Str(s, "method")));
+      if (x_.Has(s, "predictor")) n.predictor = ParsePredictor(Lower(x_.Str(s, "predictor")));
+    } catch (const std::invalid_argument& e) {
+      x_.Fail(s, e.what());
+    }
+    n.max_updates = x_.Int(s, "max_updates", n.max_updates);
+    n.max_condition = x_.Num(s, "max_condition", n.max_condition);
+    n.reuse_across_steps = x_.Bool(s, "reuse_factorization", n.reuse_across_steps);
     if (!(c.end_time > 0)) x_.Fail(s, "attribute 'end_time': must be > 0");
     if (!(c.dt > 0)) x_.Fail(s, "attribute 'dt': must be > 0");
     if (!(c.dt_min > 0) || c.dt_min > c.dt_max)
       x_.Fail(s, "need 0 < dt_min <= dt_max (dt_min = " + std::to_string(c.dt_min) +
                      ", dt_max = " + std::to_string(c.dt_max) + ")");
-    if (c.max_iterations < 1) x_.Fail(s, "attribute 'max_iterations': must be >= 1");
+    if (n.max_iterations < 1) x_.Fail(s, "attribute 'max_iterations': must be >= 1");
     if (!(c.cutback > 0 && c.cutback < 1)) x_.Fail(s, "attribute 'cutback': must be in (0, 1)");
     if (!(c.growth >= 1)) x_.Fail(s, "attribute 'growth': must be >= 1");
-    if (!(c.residual_tol > 0)) x_.Fail(s, "attribute 'residual_tol': must be > 0");
+    try {
+      o.Validate();
+    } catch (const std::invalid_argument& e) {
+      x_.Fail(s, e.what());
+    }
+  }
+
+  void ParseLinearSolver(const XMLElement* l) {
+    x_.CheckAttributes(l, {"backend", "ordering", "krylov", "preconditioner", "rtol",
+                           "max_iterations", "inexact_newton", "reuse_preconditioner"});
+    LinearSolverOptions& o = p_.options.linear;
+    o.backend = Lower(x_.Str(l, "backend", o.backend));
+    o.ordering = Lower(x_.Str(l, "ordering", o.ordering));
+    o.krylov = Lower(x_.Str(l, "krylov", o.krylov));
+    o.preconditioner = Lower(x_.Str(l, "preconditioner", o.preconditioner));
+    o.rtol = x_.Num(l, "rtol", o.rtol);
+    o.max_iterations = x_.Int(l, "max_iterations", o.max_iterations);
+    o.inexact_newton = x_.Bool(l, "inexact_newton", o.inexact_newton);
+    o.reuse_preconditioner = x_.Bool(l, "reuse_preconditioner", o.reuse_preconditioner);
+    try {
+      p_.options.Validate();
+    } catch (const std::invalid_argument& e) {
+      x_.Fail(l, e.what());
+    }
   }
 
   void ParseOutput(const XMLElement* o) {
@@ -736,7 +773,7 @@ class CosimParser {
     if (x_.Has(o, "times")) {
       for (double t : x_.NumList(o, "times")) {
         if (!(t > 0)) x_.Fail(o, "attribute 'times': output times must be > 0");
-        p_.model.control.must_points.push_back(t);
+        p_.options.step.must_points.push_back(t);
       }
     }
   }

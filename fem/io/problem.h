@@ -17,6 +17,7 @@
 #include "fem/io/problem_error.h"
 #include "fem/contact.h"
 #include "fem/model.h"
+#include "fem/solver_options.h"
 
 namespace cosim::fem::io {
 
@@ -57,6 +58,7 @@ struct LogRecord {
 struct Problem {
   std::string source;  // the problem file path
   Model model;
+  SolverOptions options;  // <step> and <linear_solver> (FEBio: <Control>)
   OutputSpec output;
   std::vector<ReactionSpec> reactions;
   // FEBio only: logfile records, main logfile name, and the file's node /

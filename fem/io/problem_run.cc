@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 std::vector<ElementFields> AllElementFields(const Solver& solver, const State& state) {
   const Mesh& mesh = solver.model().mesh;
   const int ne = mesh.NumElements();
-  const std::vector<double> act = solver.ElementActivation(state.time, {});
+  const std::vector<double> act = solver.AppliedElementActivation(state);
   std::vector<ElementFields> out(ne);
 #pragma omp parallel for schedule(static)
   for (int e = 0; e < ne; ++e) {
@@ -75,7 +75,7 @@ void ComputeFields(const Problem& problem, const Solver& solver, const State& st
     else if (name == "fiber_stretch") scalar("fiber_stretch", [&](int e) { return ef[e].fiber_stretch; });
     else if (name == "fiber_stress") scalar("fiber_stress", [&](int e) { return ef[e].fiber_stress; });
     else if (name == "activation") {
-      const std::vector<double> act = solver.ElementActivation(state.time, {});
+      const std::vector<double> act = solver.AppliedElementActivation(state);
       scalar("activation", [&](int e) { return act[e]; });
     } else if (name == "stress") {
       Field f{"stress", 6, std::vector<double>(6 * static_cast<size_t>(ne))};
@@ -103,7 +103,7 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const Model& model = problem.model;
   const Mesh& mesh = model.mesh;
-  Solver solver(model);
+  Solver solver(model, problem.options);
   State state = State::Zero(model);
   // Contact: one Contact for all pairs (surfaces and pairs from <contact>).
   std::unique_ptr<Contact> contact;
@@ -223,9 +223,9 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   int step = 0;
   auto observer = [&](const State& s, const StepReport&) {
     ++step;
-    const bool last = s.time >= model.control.end_time - 1e-12 * std::max(1.0, model.control.end_time);
+    const bool last = s.time >= problem.options.step.end_time - 1e-12 * std::max(1.0, problem.options.step.end_time);
     bool must = false;
-    for (double t : model.control.must_points) must |= std::abs(t - s.time) <= 1e-12 * std::max(1.0, t);
+    for (double t : problem.options.step.must_points) must |= std::abs(t - s.time) <= 1e-12 * std::max(1.0, t);
     write_outputs(s, step, last || must || step % problem.output.every == 0);
   };
   sum.result = solver.Run(&state, observer, options.quiet ? nullptr : &log);

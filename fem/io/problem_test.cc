@@ -45,9 +45,9 @@ TEST(CosimProblemTest, UniaxialExampleParsesIntoTheDescribedModel) {
   EXPECT_DOUBLE_EQ(m.prescribed[0].scale, 5.0);
   ASSERT_EQ(m.curves.size(), 1u);
   EXPECT_DOUBLE_EQ(m.Curve(m.prescribed[0].curve, 0.25), 0.25);
-  EXPECT_DOUBLE_EQ(m.control.end_time, 1.0);
-  EXPECT_DOUBLE_EQ(m.control.dt, 0.1);
-  EXPECT_DOUBLE_EQ(m.control.dt_min, 1e-4);
+  EXPECT_DOUBLE_EQ(p.options.step.end_time, 1.0);
+  EXPECT_DOUBLE_EQ(p.options.step.dt, 0.1);
+  EXPECT_DOUBLE_EQ(p.options.step.dt_min, 1e-4);
   ASSERT_EQ(p.reactions.size(), 1u);
   EXPECT_EQ(p.reactions[0].file, "reactions_xmax.csv");
   EXPECT_TRUE(p.warnings.empty());
@@ -75,7 +75,7 @@ TEST(CosimProblemTest, CooksMembraneExampleHasTheDocumentedTotalLoad) {
 
 TEST(CosimProblemTest, UniaxialExampleSolvesToTheClosedForm) {
   const Problem p = ReadProblem(kExamples + "uniaxial_block.xml");
-  Solver solver(p.model);
+  Solver solver(p.model, p.options);
   State s = State::Zero(p.model);
   const RunResult r = solver.Run(&s);
   ASSERT_TRUE(r.completed) << r.reason;
@@ -108,7 +108,7 @@ TEST(CosimProblemTest, RigidTranslationEqualsPrescribedFace) {
     <fixed node_set="xmax" dofs="yz"/>
   </boundary></cosim_problem>)", "b.xml", "");
   ASSERT_EQ(a.model.rigid.size(), 1u);
-  Solver sa(a.model), sb(b.model);
+  Solver sa(a.model, a.options), sb(b.model, b.options);
   State ua = State::Zero(a.model), ub = State::Zero(b.model);
   ASSERT_TRUE(sa.Run(&ua).completed);
   ASSERT_TRUE(sb.Run(&ub).completed);
@@ -139,7 +139,7 @@ TEST(CosimProblemTest, ActiveMusclePresetFibersAndActivationAreRead) {
   <output fields="displacement,fiber_stretch,fiber_stress,activation" times="0.05"/>
 </cosim_problem>)", "muscle.xml", "");
   const Model& m = p.model;
-  EXPECT_EQ(m.control.analysis, Analysis::kDynamic);
+  EXPECT_EQ(p.options.analysis, Analysis::kDynamic);
   ASSERT_EQ(m.activations.size(), 1u);
   EXPECT_DOUBLE_EQ(m.activations[0].scale, 0.8);
   EXPECT_EQ(m.curves[0].interpolation, LoadCurve::Interpolation::kSmooth);
@@ -149,8 +149,8 @@ TEST(CosimProblemTest, ActiveMusclePresetFibersAndActivationAreRead) {
   for (const IsochoricPart& part : m.materials[0].parts)
     if (const auto* a = std::get_if<ActiveFiber>(&part)) active = a->law.tau_max == 0.25;
   EXPECT_TRUE(active);
-  ASSERT_EQ(m.control.must_points.size(), 1u);
-  EXPECT_DOUBLE_EQ(m.control.must_points[0], 0.05);
+  ASSERT_EQ(p.options.step.must_points.size(), 1u);
+  EXPECT_DOUBLE_EQ(p.options.step.must_points[0], 0.05);
 }
 
 TEST(CosimProblemTest, PresetOgdenConventionIsRead) {
