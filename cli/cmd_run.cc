@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/solver_flags.h"
 #include "fem/io/problem.h"
 #include "fem/io/problem_run.h"
 
@@ -20,21 +21,34 @@ namespace cosim::cli {
 namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
-               "usage: cosim run <problem.xml | file.feb> --out DIR [--threads N] [--quiet]\n"
+               "usage: cosim run <problem.xml | file.feb> --out DIR [--threads N] [--quiet|--verbose] [solver flags]\n"
                "  problem.xml  cosim problem file (fem/io/PROBLEM_FORMAT.md)\n"
                "  file.feb     FEBio 4.0 input, supported subset (same document)\n"
                "  --out DIR    output folder (created): <name>.pvd + .vtu fields,\n"
                "               reactions_<set>.csv, FEBio logfiles, summary.txt\n"
                "  --threads N  OpenMP threads for assembly (default: all)\n"
-               "  --quiet      no per-step progress lines\n");
+               "  --quiet      no per-step progress lines\n"
+               "  --verbose    also each step's residual history\n"
+               "%s",
+               SolverFlagsHelp());
 }
 }  // namespace
 
 int RunRun(const Args& args) {
   std::string input, out;
   fem::io::RunOptions opt;
+  Args solver_flags;  // (flag, value) pairs, applied over the file's options
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if (IsSolverFlag(a)) {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "cosim run: %s needs a value\n", a.c_str());
+        return 2;
+      }
+      solver_flags.push_back(a);
+      solver_flags.push_back(args[++i]);
+      continue;
+    }
     if (a == "--help" || a == "-h") {
       Usage(stdout);
       return 0;
@@ -51,6 +65,8 @@ int RunRun(const Args& args) {
       opt.threads = static_cast<int>(n);
     } else if (a == "--quiet") {
       opt.quiet = true;
+    } else if (a == "--verbose") {
+      opt.verbose = true;
     } else if (!a.empty() && a[0] != '-' && input.empty()) {
       input = a;
     } else {
@@ -70,6 +86,12 @@ int RunRun(const Args& args) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cosim run: error: %s\n", e.what());
     return 1;
+  }
+  try {
+    ApplySolverFlags(solver_flags, &problem.options);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cosim run: %s\n", e.what());
+    return 2;
   }
   for (const std::string& w : problem.warnings)
     std::fprintf(stderr, "cosim run: warning: %s\n", w.c_str());

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/thread_defaults.h"
 
 namespace cosim::cli {
 // Declarations of the sub-commands (defined in cli/cmd_*.cc).
@@ -43,6 +44,7 @@ void PrintHelp() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cosim::cli::ApplyThreadDefaults(argv);
   if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") ||
       !std::strcmp(argv[1], "-h")) {
     PrintHelp();

@@ -188,10 +188,16 @@ AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
   double* values = K ? K->valuePtr() : nullptr;
   int failed = -1;
   double energy = 0, min_J = 1e300;
+  // One parallel region for the whole assembly (not one per colour): the
+  // colours' implicit barriers are cheap, while forking a team per colour and
+  // leaving idle workers spinning between regions is not. Elements of one
+  // colour share no node, so each writes its own entries: the sums are
+  // bitwise identical for any thread count. Small meshes run serially.
+  const bool parallel = elements_.size() >= 2048;
+#pragma omp parallel reduction(+ : energy) reduction(min : min_J) if (parallel)
   for (const std::vector<int>& color : colors_) {
     const int n = static_cast<int>(color.size());
-    // Small colours run serially: thread start-up would cost more than the work.
-#pragma omp parallel for schedule(static) reduction(+ : energy) reduction(min : min_J) if (n >= 256)
+#pragma omp for schedule(static)
     for (int k = 0; k < n; ++k) {
       const int e = color[k];
       Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes];

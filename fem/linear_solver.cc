@@ -136,6 +136,7 @@ LinearSolver::~LinearSolver() = default;
 const char* LinearSolver::Name(Method m) {
   switch (m) {
     case Method::kCholesky: return "cholmod-llt";
+    case Method::kShiftedCholesky: return "cholmod-llt-shifted";
     case Method::kLdlt: return "cholmod-ldlt";
     case Method::kLu: return "sparse-lu";
     case Method::kFailed: return "failed";
@@ -187,7 +188,8 @@ std::size_t HashOuter(const SparseMatrix& A) {
 
 }  // namespace
 
-LinearStatus LinearSolver::Setup(const SparseMatrix& A, bool symmetric) {
+LinearStatus LinearSolver::Setup(const SparseMatrix& A, const SetupHints& hints) {
+  const bool symmetric = hints.symmetric;
   analyze_s_ = factor_s_ = solve_s_ = 0;
   Impl& s = *impl_;
   LinearStatus st;
@@ -259,6 +261,23 @@ LinearStatus LinearSolver::Setup(const SparseMatrix& A, bool symmetric) {
   stats_.factor_flops = s.c.fl;
   if (s.c.status == CHOLMOD_OK && s.llt->minor == s.llt->n) return finish(Method::kCholesky);
 
+  if (hints.approximate_ok) {
+    // Regularise: A + s diag|A| for growing s, same pattern and analysis.
+    SparseMatrix As = A;
+    for (double shift = 1e-4; shift <= 1.0; shift *= 10) {
+      for (int c = 0; c < As.outerSize(); ++c)
+        for (SparseMatrix::InnerIterator it(As, c), it0(A, c); it; ++it, ++it0)
+          if (it.row() == c) it.valueRef() = it0.value() + shift * std::abs(it0.value());
+      cholmod_sparse as = View(As, -1);
+      t0 = Now();
+      cholmod_factorize(&as, s.llt, &s.c);
+      factor_s_ += Now() - t0;
+      if (s.c.status == CHOLMOD_OK && s.llt->minor == s.llt->n) {
+        st.method = "cholmod-llt-shifted";
+        return finish(Method::kShiftedCholesky);
+      }
+    }
+  }
   // Not positive definite: LDL^T without pivoting (works for many indefinite
   // tangents of hyperelastic problems), accepted if it solves A y = A 1 to a
   // relative 1e-5; else LU.
@@ -320,7 +339,7 @@ LinearStatus LinearSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, d
     return done(true, "");
   }
   SerialOpenMp serial;
-  cholmod_factor* L = method_ == Method::kCholesky ? s.llt : s.ldlt;
+  cholmod_factor* L = (method_ == Method::kCholesky || method_ == Method::kShiftedCholesky) ? s.llt : s.ldlt;
   if (!L || static_cast<Eigen::Index>(L->n) != b.size()) return done(false, "right-hand side size does not match the factor");
   cholmod_dense bd{};
   bd.nrow = static_cast<size_t>(b.size());
@@ -340,7 +359,9 @@ LinearStatus LinearSolver::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, d
 
 LinearSolver::Method LinearSolver::Solve(const SparseMatrix& A, const Eigen::VectorXd& b,
                                          Eigen::VectorXd* x, bool symmetric) {
-  const LinearStatus s = Setup(A, symmetric);
+  SetupHints h;
+  h.symmetric = symmetric;
+  const LinearStatus s = Setup(A, h);
   if (!s.ok) return Method::kFailed;
   Eigen::VectorXd y;
   const LinearStatus r = Solve(b, &y);

@@ -13,7 +13,10 @@
 // node graph and expanded to the 3 dofs of each node); the symbolic analysis
 // is done once per sparsity pattern and reused. When the matrix is not
 // positive definite it falls back to CHOLMOD's LDL^T (checked on a test
-// vector), then to Eigen's SparseLU (COLAMD), and reports which path it took.
+// vector), then to Eigen's SparseLU (COLAMD), and reports which path it took;
+// when the caller accepts an approximation (SetupHints::approximate_ok) it
+// first tries the supernodal LL^T of a diagonally shifted matrix instead
+// (10-20 times faster than the simplicial LDL^T on 3D meshes).
 // Unsymmetric matrices go to SparseLU directly.
 //
 // Threads: CHOLMOD 3 (Debian 12) opens OpenMP regions of a fixed 4 threads
@@ -50,6 +53,16 @@ struct LinearStatus {
   double residual = 0.0;  // relative residual reached (iterative backends)
 };
 
+// What the caller needs of a Setup.
+struct SetupHints {
+  bool symmetric = true;  // false: the matrix is unsymmetric (LU)
+  // The caller only needs an approximation of the inverse (a quasi-Newton
+  // method keeps correcting it): an indefinite matrix may be regularised
+  // (A + s diag|A|, s = 1e-4 ... 1) instead of factorised exactly by a slow
+  // indefinite path.
+  bool approximate_ok = false;
+};
+
 // Cumulative counters of a backend.
 struct LinearStats {
   double analyze_seconds = 0, setup_seconds = 0, solve_seconds = 0;
@@ -80,7 +93,7 @@ class LinearBackend {
   // A: full symmetric storage (both triangles) when symmetric. The caller
   // keeps A alive and unchanged until the next Setup (iterative backends
   // use it in Solve).
-  virtual LinearStatus Setup(const SparseMatrix& A, bool symmetric) = 0;
+  virtual LinearStatus Setup(const SparseMatrix& A, const SetupHints& hints) = 0;
   // Solves A x = b with the matrix of the last successful Setup. rtol is the
   // relative residual an iterative backend must reach (direct ones ignore it).
   virtual LinearStatus Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, double rtol) = 0;
@@ -101,7 +114,7 @@ std::vector<std::string> LinearBackendNames();
 
 class LinearSolver : public LinearBackend {
  public:
-  enum class Method { kCholesky, kLdlt, kLu, kFailed };
+  enum class Method { kCholesky, kShiftedCholesky, kLdlt, kLu, kFailed };
   enum class Ordering { kAuto, kMetis, kAmd };
 
   explicit LinearSolver(Ordering ordering = Ordering::kAuto);
@@ -111,7 +124,7 @@ class LinearSolver : public LinearBackend {
 
   std::string Name() const override { return "cholmod"; }
   bool IsDirect() const override { return true; }
-  LinearStatus Setup(const SparseMatrix& A, bool symmetric) override;
+  LinearStatus Setup(const SparseMatrix& A, const SetupHints& hints) override;
   LinearStatus Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x, double rtol = 0) override;
 
   // Setup + Solve in one call. Returns the method used (kFailed if every path

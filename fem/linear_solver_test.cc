@@ -57,6 +57,98 @@ TEST(LinearSolverTest, SingularMatrixIsReportedNotReturned) {
   EXPECT_TRUE(x.allFinite());
 }
 
+// A 3-dof-per-node FE matrix (Tet10 box, neo-Hookean at rest, one face
+// clamped) solved with each fill-reducing ordering: the same solution.
+// (Which fills least depends on the mesh: bench/fem_cylinder_bench --orderings.)
+TEST(LinearSolverTest, OrderingsGiveTheSameSolution) {
+  Model m;
+  m.mesh = UpgradeToTet10(MakeBox(4, 4, 4, 1.0, 1.0, 1.0));
+  Material mat;
+  mat.parts = {NeoHookean{1.0}};
+  mat.volumetric.K = 100;
+  m.materials = {mat};
+  m.region_material = {0};
+  Assembler a(m);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * m.mesh.NumNodes()), f;
+  SparseMatrix K = a.Pattern();
+  a.Assemble(u, std::vector<double>(m.mesh.NumElements(), 0.0), &f, &K);
+  for (int n : m.mesh.node_sets.at("zmin"))
+    for (int i = 0; i < 3; ++i)
+      for (int c = 0; c < K.outerSize(); ++c)
+        for (SparseMatrix::InnerIterator it(K, c); it; ++it)
+          if (it.row() == 3 * n + i || c == 3 * n + i) it.valueRef() = it.row() == c ? 1.0 : 0.0;
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(K.rows(), -1, 1);
+  Eigen::VectorXd x_ref;
+  int k = 0;
+  for (auto o : {LinearSolver::Ordering::kAuto, LinearSolver::Ordering::kMetis, LinearSolver::Ordering::kAmd}) {
+    LinearSolver s(o);
+    Eigen::VectorXd x;
+    ASSERT_EQ(s.Solve(K, b, &x), LinearSolver::Method::kCholesky);
+    EXPECT_LT((K * x - b).norm(), 1e-10 * b.norm());
+    if (k == 0) x_ref = x;
+    EXPECT_LT((x - x_ref).norm(), 1e-9 * x_ref.norm());
+    EXPECT_GT(s.stats().factor_nnz, 0);
+    ++k;
+  }
+}
+
+// One factorisation, many right-hand sides (quasi-Newton): Setup once, Solve
+// repeatedly; counters say so.
+TEST(LinearSolverTest, OneSetupServesManySolves) {
+  const int n = 100;
+  const Eigen::SparseMatrix<double> A = Laplacian1d(n, 0.1);
+  LinearSolver s;
+  SetupHints h;
+  ASSERT_TRUE(s.Setup(A, h).ok);
+  for (int r = 0; r < 5; ++r) {
+    const Eigen::VectorXd b = Eigen::VectorXd::Constant(n, r + 1.0);
+    Eigen::VectorXd x;
+    ASSERT_TRUE(s.Solve(b, &x).ok);
+    EXPECT_LT((A * x - b).norm(), 1e-10 * b.norm());
+  }
+  EXPECT_EQ(s.stats().setups, 1);
+  EXPECT_EQ(s.stats().solves, 5);
+}
+
+// An indefinite matrix, when an approximation is enough: the supernodal
+// Cholesky of a shifted matrix, which solves (A + s diag|A|) x = b, not the
+// slow simplicial LDL^T.
+TEST(LinearSolverTest, IndefiniteMatrixIsShiftedWhenAnApproximationIsEnough) {
+  const int n = 50;
+  const Eigen::SparseMatrix<double> A = Laplacian1d(n, -0.05);  // one eigenvalue below zero
+  LinearSolver s;
+  SetupHints h;
+  h.approximate_ok = true;
+  const LinearStatus st = s.Setup(A, h);
+  ASSERT_TRUE(st.ok) << st.error;
+  EXPECT_EQ(s.method(), LinearSolver::Method::kShiftedCholesky);
+  Eigen::VectorXd x;
+  ASSERT_TRUE(s.Solve(Eigen::VectorXd::Ones(n), &x).ok);
+  // Some shift s in {1e-4, ..., 1} reproduces b; the unshifted system does not.
+  bool found = false;
+  for (double shift = 1e-4; shift <= 1.0; shift *= 10) {
+    Eigen::SparseMatrix<double> As = A;
+    for (int i = 0; i < n; ++i) As.coeffRef(i, i) += shift * std::abs(A.coeff(i, i));
+    found |= (As * x - Eigen::VectorXd::Ones(n)).norm() < 1e-8 * std::sqrt(n);
+  }
+  EXPECT_TRUE(found);
+  EXPECT_GT((A * x - Eigen::VectorXd::Ones(n)).norm(), 1e-6);
+}
+
+TEST(LinearBackendTest, UnknownBackendListsTheKnownOnes) {
+  LinearSolverOptions o;
+  o.backend = "pardiso";
+  try {
+    MakeLinearBackend(o, {});
+    ADD_FAILURE() << "made a backend that does not exist";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pardiso"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cholmod"), std::string::npos);
+  }
+  o.backend = "cholmod";
+  EXPECT_EQ(MakeLinearBackend(o, {})->Name(), "cholmod");
+}
+
 // Element colouring makes the assembled force and tangent bitwise identical
 // for any number of threads.
 TEST(AssemblerTest, AssemblyIsBitwiseIdenticalForAnyThreadCount) {

@@ -79,13 +79,27 @@ bool NonlinearSolver::Factorize(const TimeIntegrator& ti, StepReport* rep, std::
   }
   comm.Sum(sums, 2);
   diag_ = sums[1] > 0 ? sums[0] / sums[1] : 1.0;
+  if (quasi_newton_) {
+    // Keep the free-row / constrained-column block for later prescribed increments.
+    std::vector<Eigen::Triplet<double, int>> t;
+    for (int c = 0; c < ndof; ++c) {
+      if (!constrained[c]) continue;
+      for (SparseMatrix::InnerIterator itK(K_, c); itK; ++itK)
+        if (!constrained[itK.row()]) t.emplace_back(static_cast<int>(itK.row()), c, itK.value());
+    }
+    K_fc_.resize(ndof, ndof);
+    K_fc_.setFromTriplets(t.begin(), t.end());
+  }
   for (int c = 0; c < ndof; ++c)
     for (SparseMatrix::InnerIterator itK(K_, c); itK; ++itK) {
       const int r = static_cast<int>(itK.row());
       if (constrained[r] || constrained[c]) itK.valueRef() = (r == c) ? diag_ : 0.0;
     }
   const LinearStats before = linear_->stats();
-  const LinearStatus s = linear_->Setup(K_, op_->symmetric());
+  SetupHints hints;
+  hints.symmetric = op_->symmetric();
+  hints.approximate_ok = quasi_newton_;
+  const LinearStatus s = linear_->Setup(K_, hints);
   const LinearStats& after = linear_->stats();
   rep->analyze_seconds += after.analyze_seconds - before.analyze_seconds;
   rep->factor_seconds += after.setup_seconds - before.setup_seconds;
@@ -148,6 +162,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
   rep.time = loads.time;
   rep.dt = ti.dt();
   rep.region_activation = loads.region_activation;
+  rep.linear_method = linear_->Name() + " (kept)";
   const int ndof = op_->NumDofs();
   const std::vector<char>& constrained = op_->constrained();
   const bool dynamic = ti.dynamic();
@@ -165,6 +180,10 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
         if (du_c(i) != 0) bc_changes = true;
       }
   if (!opt_.reuse_across_steps || (dynamic && c0 != factor_c0_)) factor_valid_ = false;
+  // A kept factorisation starts each step without the last step's BFGS
+  // updates: they describe secants around the previous state, and applied
+  // to the new prescribed increment they spoil the first iterate.
+  bfgs_.Clear();
 
   auto fail = [&](const std::string& why, const AssemblyStatus* s) {
     factor_valid_ = false;
@@ -197,7 +216,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
     return r;
   };
 
-  const bool need_K0 = !quasi_newton_ || !factor_valid_ || bc_changes;
+  const bool need_K0 = !quasi_newton_ || !factor_valid_;
   AssemblyStatus as = assemble(u, true, need_K0);
   if (!as.ok) return fail(Describe(as) + " at the start of the step", &as);
 
@@ -245,7 +264,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
     // Refactorise? Newton: always. Quasi-Newton: when there is no usable
     // factorisation, the pattern grew, or the last iteration asked for it.
     bool reform = !quasi_newton_ || !factor_valid_ || reform_next ||
-                  factor_pattern_ != op_->PatternVersion() || (it == 0 && bc_changes);
+                  factor_pattern_ != op_->PatternVersion();
     if (quasi_newton_ && !reform && it > 0 && it == opt_.max_iterations / 2 && rep.factorizations == 0)
       reform = true;  // slow progress on an old factorisation: one fresh tangent
     reform_next = false;
@@ -271,6 +290,11 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       std::string why;
       if (!Factorize(ti, &rep, &why)) return fail("linear solver failed (singular tangent): " + why, nullptr);
       K_at_u = false;  // K_ now holds the effective, Dirichlet-treated matrix
+    } else if (impose) {
+      // Kept factorisation: the prescribed increment through its own coupling block.
+      Eigen::VectorXd kdc = K_fc_ * du_c;
+      comm.GatherOwned(&kdc);
+      rhs -= kdc;
     }
     for (int i = 0; i < ndof; ++i)
       if (constrained[i]) rhs(i) = impose ? diag_ * du_c(i) : 0.0;
@@ -286,7 +310,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       return fail("linear solver failed: " + why, nullptr);
     for (int i = 0; i < ndof; ++i)
       if (constrained[i]) du(i) = impose ? du_c(i) : 0.0;  // exact, no round-off
-    if (it == 0) energy0 = std::abs(FreeDot(du, R));
+    if (it == 0) energy0 = std::abs(FreeDot(du, rhs));  // includes the prescribed increment
 
     // Line search (not on iteration 0, whose prescribed part must be taken whole).
     const double s0 = FreeDot(du, R);

@@ -97,6 +97,10 @@ class NonlinearSolver {
   std::unique_ptr<LinearBackend> linear_;
   bool quasi_newton_;
   SparseMatrix K_;       // tangent storage (effective, Dirichlet-treated after Factorize)
+  // The factorised matrix's coupling of free rows to constrained columns
+  // (removed from K_ by the Dirichlet treatment): a prescribed increment dc
+  // is imposed with the kept factorisation through rhs -= K_fc dc.
+  SparseMatrix K_fc_;
   double diag_ = 1.0;    // value on the constrained diagonal of the factorised matrix
   bool factor_valid_ = false;
   int factor_pattern_ = -1;   // PatternVersion of the factorised matrix

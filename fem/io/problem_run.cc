@@ -221,8 +221,13 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   write_outputs(state, 0, true);
   if (vtu) sum.pvd_path = vtu->pvd_path();
   int step = 0;
-  auto observer = [&](const State& s, const StepReport&) {
+  auto observer = [&](const State& s, const StepReport& rep) {
     ++step;
+    if (options.verbose) {
+      log << "  residual history [N]:";
+      for (double r : rep.residual_history) log << " " << Fmt(r);
+      log << "\n";
+    }
     const bool last = s.time >= problem.options.step.end_time - 1e-12 * std::max(1.0, problem.options.step.end_time);
     bool must = false;
     for (double t : problem.options.step.must_points) must |= std::abs(t - s.time) <= 1e-12 * std::max(1.0, t);
@@ -237,6 +242,14 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
     s << "completed: " << sum.result.steps << " steps to t = " << Fmt(sum.result.final_time)
       << " s (" << sum.result.failed_attempts << " failed attempts, cut back), " << Fmt(wall)
       << " s wall, " << mesh.NumElements() << " elements, " << mesh.NumNodes() << " nodes\n";
+    const RunResult& r = sum.result;
+    s << "solver: " << Name(problem.options.newton.method) << ", predictor "
+      << Name(problem.options.newton.predictor) << ", linear " << solver.linear().Name() << "; "
+      << r.iterations << " Newton iterations, " << r.factorizations << " factorisations";
+    if (r.linear_iterations) s << ", " << r.linear_iterations << " Krylov iterations";
+    s << "; assembly " << Fmt(r.assemble_seconds) << " s, factorisation " << Fmt(r.factor_seconds)
+      << " s, solves " << Fmt(r.solve_seconds) << " s, symbolic analysis " << Fmt(r.analyze_seconds)
+      << " s\n";
   } else {
     const StepReport& f = sum.result.last_failure;
     s << "FAILED at t = " << Fmt(sum.result.final_time) << " s after " << sum.result.steps

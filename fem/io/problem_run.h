@@ -24,6 +24,7 @@ struct RunOptions {
   std::string basename;  // VTU/PVD base name; "" = the problem file's stem
   int threads = 0;       // OpenMP threads; 0 = default
   bool quiet = false;    // no per-step progress
+  bool verbose = false;  // also the residual history of every step
 };
 
 struct RunSummary {

@@ -203,6 +203,36 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(CosimProblemErrorTest, TheReferenceInputParses) { EXPECT_EQ(ErrorOf(kGood), ""); }
 
+TEST(CosimProblemTest, SolverPolicyIsReadFromStepAndLinearSolver) {
+  const Problem p = ParseCosimProblem(
+      Replace(kGood, "<step end_time=\"1\" dt=\"0.5\"/>",
+              "<step end_time=\"1\" dt=\"0.5\" method=\"bfgs\" predictor=\"extrapolate\" max_updates=\"7\" "
+              "energy_tol=\"0.01\" residual_tol=\"0\" reuse_factorization=\"false\"/>\n"
+              "  <linear_solver backend=\"cholmod\" ordering=\"metis\"/>"),
+      "test.xml", "");
+  const SolverOptions& o = p.options;
+  EXPECT_EQ(o.newton.method, NonlinearMethod::kBfgs);
+  EXPECT_EQ(o.newton.predictor, Predictor::kExtrapolate);
+  EXPECT_EQ(o.newton.max_updates, 7);
+  EXPECT_DOUBLE_EQ(o.newton.tol.energy_tol, 0.01);
+  EXPECT_DOUBLE_EQ(o.newton.tol.residual_tol, 0.0);
+  EXPECT_FALSE(o.newton.reuse_across_steps);
+  EXPECT_EQ(o.linear.ordering, "metis");
+}
+
+TEST(CosimProblemErrorTest, BadSolverPolicyNamesTheLineAndTheValue) {
+  std::string e = ErrorOf(Replace(kGood, "<step end_time=\"1\" dt=\"0.5\"/>",
+                                  "<step end_time=\"1\" dt=\"0.5\" method=\"lbfgs\"/>"));
+  EXPECT_NE(e.find("test.xml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("'lbfgs'"), std::string::npos) << e;
+  e = ErrorOf(Replace(kGood, "<step end_time=\"1\" dt=\"0.5\"/>",
+                      "<step end_time=\"1\" dt=\"0.5\" residual_tol=\"0\"/>"));
+  EXPECT_NE(e.find("residual_tol and energy_tol"), std::string::npos) << e;
+  e = ErrorOf(Replace(kGood, "<step end_time=\"1\" dt=\"0.5\"/>",
+                      "<step end_time=\"1\" dt=\"0.5\"/><linear_solver ordering=\"rcm\"/>"));
+  EXPECT_NE(e.find("'rcm'"), std::string::npos) << e;
+}
+
 TEST(CosimProblemErrorTest, BadOgdenConventionOnAPresetIsNamed) {
   const std::string e = ErrorOf(Replace(kGood, "<material name=\"m\"><neo_hookean mu=\"1\"/><volumetric K=\"100\"/></material>",
                                         "<material name=\"m\" preset=\"muscle\" ogden_convention=\"ansys\"/>"));
