@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/parallel.h"
 #include "cli/solver_flags.h"
 #include "fem/io/problem.h"
 #include "fem/io/problem_run.h"
@@ -93,10 +94,21 @@ int RunRun(const Args& args) {
     std::fprintf(stderr, "cosim run: %s\n", e.what());
     return 2;
   }
-  for (const std::string& w : problem.warnings)
-    std::fprintf(stderr, "cosim run: warning: %s\n", w.c_str());
+  Parallel par;
+  try {
+    par = SetUpParallel(problem.model.mesh.NumNodes(), &problem.options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cosim run: error: %s\n", e.what());
+    return 1;
+  }
+  opt.comm = par.comm.get();
+  if (!par.root()) opt.quiet = true;
+  if (par.root() && !par.note.empty()) std::printf("%s\n", par.note.c_str());
+  if (par.root())
+    for (const std::string& w : problem.warnings)
+      std::fprintf(stderr, "cosim run: warning: %s\n", w.c_str());
   const fem::Mesh& mesh = problem.model.mesh;
-  std::printf("%s: %d %s elements, %d nodes, %zu materials, end time %g s\n", input.c_str(),
+  if (par.root()) std::printf("%s: %d %s elements, %d nodes, %zu materials, end time %g s\n", input.c_str(),
               mesh.NumElements(), mesh.element_type == fem::ElementType::kTet10 ? "tet10" : "tet4",
               mesh.NumNodes(), problem.model.materials.size(), problem.options.step.end_time);
   std::fflush(stdout);
@@ -108,7 +120,8 @@ int RunRun(const Args& args) {
     return 1;
   }
   if (!sum.result.completed) {
-    std::fprintf(stderr, "cosim run: the analysis stopped early: %s\n", sum.result.reason.c_str());
+    if (par.root())
+      std::fprintf(stderr, "cosim run: the analysis stopped early: %s\n", sum.result.reason.c_str());
     return 1;
   }
   return 0;

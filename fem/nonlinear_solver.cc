@@ -296,14 +296,25 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       comm.GatherOwned(&kdc);
       rhs -= kdc;
     }
+    // The constrained rows and columns of the matrix are decoupled (identity
+    // times diag): their right-hand side is zero, and their update is set to
+    // the prescribed increment after the solve. (Putting diag * du_c there
+    // would make an iterative solver's relative tolerance measure the
+    // constrained rows instead of the equations.)
     for (int i = 0; i < ndof; ++i)
-      if (constrained[i]) rhs(i) = impose ? diag_ * du_c(i) : 0.0;
+      if (constrained[i]) rhs(i) = 0.0;
     double lin_tol = lin_opt_.rtol;
     if (!linear_->IsDirect() && lin_opt_.inexact_newton) {
-      // Eisenstat-Walker (choice 2), no finer than the Newton tolerance needs.
-      double eta = it == 0 ? 1e-2 : 0.9 * std::pow(rnorm / rnorm_prev, 2.0);
+      // Eisenstat-Walker (choice 2, gamma 0.9, alpha 2), clipped to
+      // [rtol, 1e-4], no finer than the Newton tolerance needs; the
+      // prescribed increment (iteration 0) to 1e-6. Looser forcing terms
+      // (the usual eta_max = 0.1) let nearly incompressible iterates leave the
+      // region where the tangent is positive definite: on the Tet10 block
+      // (K/mu = 1e3) eta_max = 1e-2 took 170 Newton iterations for 10 steps,
+      // 1e-4 about 50, exact solves 40.
+      double eta = it == 0 ? 1e-6 : 0.9 * std::pow(rnorm / rnorm_prev, 2.0);
       if (tol.residual_tol > 0 && rnorm > 0) eta = std::max(eta, 0.5 * tol.residual_tol * fscale / rnorm);
-      lin_tol = std::clamp(eta, lin_opt_.rtol, 0.1);
+      lin_tol = std::clamp(eta, lin_opt_.rtol, 1e-4);
     }
     std::string why;
     if (!ApplyInverse(rhs, &du, lin_tol, &rep, &why))

@@ -18,6 +18,8 @@ packages=(
   libsundials-dev          # CVODE (coupling: activation dynamics)
   liburdfdom-dev           # URDF models (multibody)
   libtet1.5-dev            # TetGen (mesh generation)
+  libpetsc-real-dev        # optional PETSc backend: Krylov + AMG (GAMG, hypre), MUMPS, MPI runs
+  openmpi-bin              # mpirun: distributed runs and their tests
   libgtest-dev googletest  # tests
   libbenchmark-dev         # benchmarks
 )

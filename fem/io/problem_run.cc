@@ -99,11 +99,12 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   const auto t_start = std::chrono::steady_clock::now();
   RunSummary sum;
   if (options.out_dir.empty()) throw std::runtime_error("run: no output folder (--out DIR)");
-  fs::create_directories(options.out_dir);
+  const bool root = !options.comm || options.comm->Rank() == 0;
+  if (root) fs::create_directories(options.out_dir);
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const Model& model = problem.model;
   const Mesh& mesh = model.mesh;
-  Solver solver(model, problem.options);
+  Solver solver(model, problem.options, options.comm);
   State state = State::Zero(model);
   // Contact: one Contact for all pairs (surfaces and pairs from <contact>).
   std::unique_ptr<Contact> contact;
@@ -113,6 +114,8 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
     for (const RigidSurface& r : problem.rigid_surfaces) contact->AddRigidSurface(r);
     for (const ContactPairParams& cp : problem.contact_pairs) contact->AddPair(cp);
     solver.AddContributor(contact.get());
+  }
+  if (contact && root) {
     const std::string path = (fs::path(options.out_dir) / "contact.csv").string();
     contact_csv = std::make_unique<std::ofstream>(path, std::ios::trunc);
     if (!*contact_csv) throw std::runtime_error(path + ": cannot create the contact file");
@@ -128,13 +131,14 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
                                ? fs::path(problem.source).stem().string()
                                : options.basename;
   std::unique_ptr<VtuSeriesWriter> vtu;
-  if (problem.output.vtu) vtu = std::make_unique<VtuSeriesWriter>(options.out_dir, base);
+  if (problem.output.vtu && root) vtu = std::make_unique<VtuSeriesWriter>(options.out_dir, base);
   bool want_disp = false;
   for (const std::string& f : problem.output.fields) want_disp |= f == "displacement";
 
   // Reaction CSV files.
   std::vector<std::unique_ptr<std::ofstream>> csv;
   for (const ReactionSpec& r : problem.reactions) {
+    if (!root) break;
     const std::string path = (fs::path(options.out_dir) / r.file).string();
     auto out = std::make_unique<std::ofstream>(path, std::ios::trunc);
     if (!*out) throw std::runtime_error(path + ": cannot create the reaction file");
@@ -146,7 +150,7 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
     csv.push_back(std::move(out));
   }
   std::unique_ptr<LogfileWriter> logw;
-  if (!problem.log_records.empty()) {
+  if (!problem.log_records.empty() && root) {
     logw = std::make_unique<LogfileWriter>(problem.log_records, options.out_dir, problem.logfile,
                                            problem.node_ids, problem.element_ids,
                                            mesh.NumNodes(), mesh.NumElements());
@@ -162,13 +166,14 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
       if (!r.force.allFinite() || !r.moment.allFinite())
         throw std::runtime_error("output: non-finite reaction on node set '" +
                                  problem.reactions[i].node_set + "' at t = " + Fmt(s.time));
+      if (i >= csv.size()) continue;  // not the writing process
       *csv[i] << Fmt(s.time) << "," << Fmt(r.force(0)) << "," << Fmt(r.force(1)) << ","
               << Fmt(r.force(2)) << "," << Fmt(r.moment(0)) << "," << Fmt(r.moment(1)) << ","
               << Fmt(r.moment(2)) << "\n";
       csv[i]->flush();
       sum.final_reactions.push_back(r);
     }
-    if (contact) {
+    if (contact && contact_csv) {
       sum.final_contact = contact->PairReports();
       for (const ContactPairReport& c : sum.final_contact)
         *contact_csv << Fmt(s.time) << "," << c.name << "," << Fmt(c.force(0)) << ","
@@ -223,7 +228,7 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   int step = 0;
   auto observer = [&](const State& s, const StepReport& rep) {
     ++step;
-    if (options.verbose) {
+    if (options.verbose && root) {
       log << "  residual history [N]:";
       for (double r : rep.residual_history) log << " " << Fmt(r);
       log << "\n";
@@ -233,7 +238,8 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
     for (double t : problem.options.step.must_points) must |= std::abs(t - s.time) <= 1e-12 * std::max(1.0, t);
     write_outputs(s, step, last || must || step % problem.output.every == 0);
   };
-  sum.result = solver.Run(&state, observer, options.quiet ? nullptr : &log);
+  sum.result = solver.Run(&state, observer, options.quiet || !root ? nullptr : &log);
+  if (!root) return sum;  // process 0 reports
 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -25,6 +25,9 @@ struct RunOptions {
   int threads = 0;       // OpenMP threads; 0 = default
   bool quiet = false;    // no per-step progress
   bool verbose = false;  // also the residual history of every step
+  // Distributed runs (several processes): every process solves, only
+  // process 0 writes files and the log. nullptr: one process.
+  const Communicator* comm = nullptr;
 };
 
 struct RunSummary {
