@@ -98,7 +98,7 @@ bool NonlinearSolver::Factorize(const TimeIntegrator& ti, StepReport* rep, std::
   const LinearStats before = linear_->stats();
   SetupHints hints;
   hints.symmetric = op_->symmetric();
-  hints.approximate_ok = quasi_newton_;
+  hints.approximate_ok = qn_;
   const LinearStatus s = linear_->Setup(K_, hints);
   const LinearStats& after = linear_->stats();
   rep->analyze_seconds += after.analyze_seconds - before.analyze_seconds;
@@ -157,7 +157,8 @@ bool NonlinearSolver::Update(double s, const Eigen::VectorXd& du, const Eigen::V
 
 StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& ti,
                                   bool tangent_predictor, Eigen::VectorXd* u_io,
-                                  Eigen::VectorXd* f_int_out) {
+                                  Eigen::VectorXd* f_int_out, bool full_newton) {
+  qn_ = quasi_newton_ && !full_newton;
   StepReport rep;
   rep.time = loads.time;
   rep.dt = ti.dt();
@@ -216,7 +217,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
     return r;
   };
 
-  const bool need_K0 = !quasi_newton_ || !factor_valid_;
+  const bool need_K0 = !qn_ || !factor_valid_;
   AssemblyStatus as = assemble(u, true, need_K0);
   if (!as.ok) return fail(Describe(as) + " at the start of the step", &as);
 
@@ -251,7 +252,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
         break;
       }
       ++rep.augmentations;
-      as = assemble(u, true, !quasi_newton_);
+      as = assemble(u, true, !qn_);
       if (!as.ok) return fail("assembly failed after an augmentation: " + Describe(as), &as);
       R = residual(u);
     }
@@ -263,9 +264,9 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
     }
     // Refactorise? Newton: always. Quasi-Newton: when there is no usable
     // factorisation, the pattern grew, or the last iteration asked for it.
-    bool reform = !quasi_newton_ || !factor_valid_ || reform_next ||
+    bool reform = !qn_ || !factor_valid_ || reform_next ||
                   factor_pattern_ != op_->PatternVersion();
-    if (quasi_newton_ && !reform && it > 0 && it == opt_.max_iterations / 2 && rep.factorizations == 0)
+    if (qn_ && !reform && it > 0 && it == opt_.max_iterations / 2 && rep.factorizations == 0)
       reform = true;  // slow progress on an old factorisation: one fresh tangent
     reform_next = false;
     if (reform && !K_at_u) {
@@ -329,7 +330,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
     Eigen::VectorXd u_trial;
     for (int ls = 0;; ++ls) {
       u_trial = u + eta * du;
-      as = assemble(u_trial, ls == 0, !quasi_newton_);
+      as = assemble(u_trial, ls == 0, !qn_);
       if (!as.ok) {
         if (it > 0 && opt_.line_search && ls < 6) {
           eta *= 0.5;
@@ -345,11 +346,11 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       eta = eta_new;
     }
     eta_du_norm = eta * du.norm();
-    if (quasi_newton_ || tol.energy_tol > 0) {
+    if (qn_ || tol.energy_tol > 0) {
       R_new = residual(u_trial);
       energy_last = std::abs(eta * FreeDot(du, R_new));
     }
-    if (quasi_newton_ && !impose) {
+    if (qn_ && !impose) {
       const double rnorm_new = std::sqrt(FreeDot(R_new, R_new));
       if (opt_.method == NonlinearMethod::kBfgs) {
         const bool updated = static_cast<int>(bfgs_.v.size()) < opt_.max_updates && Update(eta, du, R, R_new);

@@ -48,6 +48,7 @@ struct StepReport {
   int augmentations = 0;      // augmented-Lagrangian passes taken
   int factorizations = 0;     // numeric factorisations (preconditioner set-ups) in this step
   int bfgs_updates = 0;       // quasi-Newton updates applied in this step
+  bool newton_fallback = false;  // quasi-Newton failed and full Newton solved the step
   long linear_iterations = 0; // Krylov iterations (iterative backends)
   double assemble_seconds = 0, factor_seconds = 0, solve_seconds = 0, analyze_seconds = 0;
   double energy = 0.0;        // stored energy at the end [mJ]
@@ -66,8 +67,11 @@ class NonlinearSolver {
   // they already hold loads.u_prescribed. On success *u and *f_int hold the
   // converged displacement and internal force; on failure *u is unspecified
   // and the report says why (the factorisation is then dropped).
+  // full_newton: this step with a new factorisation every iteration,
+  // whatever the method.
   StepReport Solve(const StepLoads& loads, const TimeIntegrator& ti, bool tangent_predictor,
-                   Eigen::VectorXd* u, Eigen::VectorXd* f_int);
+                   Eigen::VectorXd* u, Eigen::VectorXd* f_int, bool full_newton = false);
+  bool quasi_newton() const { return quasi_newton_; }
 
   // Forget the kept factorisation (the next iteration refactorises).
   void Invalidate() { factor_valid_ = false; }
@@ -96,6 +100,7 @@ class NonlinearSolver {
   LinearSolverOptions lin_opt_;
   std::unique_ptr<LinearBackend> linear_;
   bool quasi_newton_;
+  bool qn_ = false;      // quasi-Newton in the current Solve
   SparseMatrix K_;       // tangent storage (effective, Dirichlet-treated after Factorize)
   // The factorised matrix's coupling of free rows to constrained columns
   // (removed from K_ by the Dirichlet treatment): a prescribed increment dc

@@ -54,6 +54,20 @@ StepReport Solver::Step(State* state, double dt, const StepInputs& inputs) {
     rep = nl_.Solve(loads, ti_, true, &u, &f_int);
     rep.assemble_seconds += first.assemble_seconds;
   }
+  if (!rep.converged && nl_.quasi_newton() && !rep.residual_history.empty()) {
+    // Quasi-Newton stalled: the same step with full Newton before the
+    // caller cuts it back.
+    op_.Rollback();
+    const StepReport qn = rep;
+    u = state->u;
+    rep = nl_.Solve(loads, ti_, true, &u, &f_int, true);
+    rep.assemble_seconds += qn.assemble_seconds;
+    rep.factor_seconds += qn.factor_seconds;
+    rep.solve_seconds += qn.solve_seconds;
+    rep.factorizations += qn.factorizations;
+    rep.newton_fallback = true;
+    if (!rep.converged) rep.reason = "quasi-Newton (" + qn.reason + "), then full Newton: " + rep.reason;
+  }
   if (!rep.converged) {
     op_.Rollback();
     return rep;

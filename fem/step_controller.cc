@@ -57,9 +57,10 @@ RunResult StepController::Run(Solver& solver, State* state, const InputsAt& inpu
         char line[400];
         std::snprintf(line, sizeof line,
                       "step %d  t = %.6g s (%.0f %%)  dt = %.3g  iterations %d, factorisations %d  "
-                      "residual %.3g N  (%s)  elapsed %s  ETA %s\n",
+                      "residual %.3g N  (%s%s)  elapsed %s  ETA %s\n",
                       res.steps, rep.time, 100 * done, dt_try, rep.iterations, rep.factorizations,
                       rep.residual_history.back(), rep.linear_method.c_str(),
+                      rep.newton_fallback ? ", full Newton fallback" : "",
                       FormatDuration(wall).c_str(), FormatDuration(eta).c_str());
         *progress << line;
         progress->flush();

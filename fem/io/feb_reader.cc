@@ -86,7 +86,11 @@ class FebParser {
       }
     }
     if (!control_seen_) Warn(root, "no <Control>: using time_steps = 10, step_size = 0.1");
-    if (!control_seen_) SetControl(10, 0.1, -1, -1, -1);
+    if (!control_seen_) {
+      SetControl(10, 0.1, -1, -1, -1);
+      p_.options.newton.method = NonlinearMethod::kBfgs;  // FEBio's default solver
+      p_.options.newton.reuse_across_steps = false;
+    }
     if (const XMLElement* o = root->FirstChildElement("Output")) ParseOutput(o);
     // Reactions on every prescribed node set (CSV, cosim's own output).
     std::set<std::string> seen;
@@ -565,8 +569,67 @@ class FebParser {
     // when the step does not need cutting.
   }
 
+  // FEBio's nonlinear solver: BFGS by default, the tangent refactorised at
+  // every time step, at most max_ups updates (FECore/FENewtonSolver.cpp).
+  // cosim runs the same method with its own (tighter) convergence tests.
+  void ParseSolver(const XMLElement* s) {
+    NewtonOptions& n = p_.options.newton;
+    bool tol_warned = false;
+    for (const XMLElement* e = s->FirstChildElement(); e; e = e->NextSiblingElement()) {
+      const std::string name = e->Name();
+      if (name == "qn_method") {
+        const std::string t = Lower(x_.Has(e, "type") ? x_.Str(e, "type") : x_.Text(e));
+        if (t == "bfgs" || t == "0") n.method = NonlinearMethod::kBfgs;
+        else if (t == "full newton" || t == "newton") n.method = NonlinearMethod::kNewton;
+        else {
+          n.method = NonlinearMethod::kBfgs;
+          Warn(e, "qn_method '" + t + "' is not available: cosim uses BFGS");
+        }
+        for (const XMLElement* q = e->FirstChildElement(); q; q = q->NextSiblingElement()) {
+          const std::string qn = q->Name();
+          if (qn == "max_ups") {
+            const int v = x_.TextInt(q);
+            if (v < 0) x_.Fail(q, "max_ups must be >= 0");
+            if (v == 0) n.method = NonlinearMethod::kNewton;  // FEBio: 0 updates = full Newton
+            else n.max_updates = v;
+          } else if (qn == "cmax") {
+            n.max_condition = x_.TextNum(q);
+          } else {
+            Warn(q, "qn_method <" + qn + "> ignored");
+          }
+        }
+      } else if (name == "max_ups") {
+        const int v = x_.TextInt(e);
+        if (v < 0) x_.Fail(e, "max_ups must be >= 0");
+        if (v == 0) n.method = NonlinearMethod::kNewton;
+        else n.max_updates = v;
+      } else if (name == "reform_each_time_step") {
+        n.reuse_across_steps = x_.TextInt(e) == 0;
+      } else if (name == "max_refs" || name == "diverge_reform" || name == "lstol" ||
+                 name == "lsmin" || name == "lsiter" || name == "min_residual" ||
+                 name == "symmetric_stiffness" || name == "equation_scheme" ||
+                 name == "optimize_bw" || name == "logSolve" || name == "arc_length" ||
+                 name == "arc_length_scale" || name == "check_zero_diagonal" ||
+                 name == "zero_diagonal_tol" || name == "force_partition" || name == "reform_augment" ||
+                 name == "equation_order" || name == "linear_solver") {
+        Warn(e, "solver <" + name + "> ignored");
+      } else if (name == "dtol" || name == "etol" || name == "rtol") {
+        if (!tol_warned)
+          Warn(e, "solver <dtol>/<etol>/<rtol> replaced by cosim's tolerances (residual and "
+                  "displacement 1e-8 relative; tighter than FEBio's defaults)");
+        tol_warned = true;
+      } else {
+        Warn(e, "solver <" + name + "> ignored");
+      }
+    }
+  }
+
   void ParseControl(const XMLElement* c) {
     control_seen_ = true;
+    // FEBio's defaults (also without a <solver> block).
+    p_.options.newton.method = NonlinearMethod::kBfgs;
+    p_.options.newton.max_updates = 10;
+    p_.options.newton.reuse_across_steps = false;
     int steps = 10, opt = -1;
     double dt = 0.1, dtmin = -1, dtmax = -1;
     static const std::set<std::string> ignored = {
@@ -603,8 +666,7 @@ class FebParser {
         }
         if (dtmax < 0) dtmax = dt;
       } else if (n == "solver") {
-        Warn(e, "<solver> settings ignored: cosim uses full Newton with its own (tighter) "
-                "tolerances; the converged answer is the same");
+        ParseSolver(e);
       } else if (ignored.count(n)) {
         Warn(e, "<" + n + "> ignored");
       } else {
