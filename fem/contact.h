@@ -34,16 +34,18 @@
 
 #include "fem/force_contributor.h"
 #include "fem/model.h"
+#include "fem/tri_surface.h"
 
 namespace cosim::fem {
 
-// A rigid triangle surface (closed or open). Triangle winding: counter-
-// clockwise seen from the side where the deformable body may be (the outward
-// normal of a bone). Vertices in the body's reference pose [mm].
-struct RigidSurface {
-  std::string name;
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<std::array<int, 3>> triangles;
+// A rigid triangle surface (closed or open): the common TriSurface
+// (fem/tri_surface.h) plus its motion. Triangle winding: counter-clockwise
+// seen from the side where the deformable body may be (the outward normal of
+// a bone). Vertices in the body's reference pose [mm].
+struct RigidSurface : TriSurface {
+  RigidSurface() = default;
+  explicit RigidSurface(TriSurface geometry, RigidMotion m = {})
+      : TriSurface(std::move(geometry)), motion(std::move(m)) {}
   RigidMotion motion;  // pose over time (ignored while a pose override is set)
 };
 

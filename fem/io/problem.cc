@@ -608,9 +608,7 @@ class CosimParser {
         x_.Fail(e, "needs exactly one of file=... or shape=plane|sphere|cylinder");
       try {
         if (x_.Has(e, "file")) {
-          const TriSurface t = ReadSurface(Resolve(x_.Str(e, "file")));
-          surf.vertices = t.vertices;
-          surf.triangles = t.triangles;
+          surf = RigidSurface(ReadSurface(Resolve(x_.Str(e, "file"))));
         } else {
           const std::string shape = Lower(x_.Str(e, "shape"));
           const Eigen::Vector3d center = x_.Vec3(e, "center", Eigen::Vector3d::Zero());

@@ -16,12 +16,13 @@
 
 #include <Eigen/Core>
 
+#include "fem/tri_surface.h"
+
 namespace cosim::fem::io {
 
-struct TriSurface {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<std::array<int, 3>> triangles;  // 0-based, winding as in the file
-};
+// The one triangle-surface type (fem/tri_surface.h); the readers leave its
+// name empty and keep the file's winding and units.
+using TriSurface = fem::TriSurface;
 
 // By extension (.stl, .obj, .vtp; case-insensitive).
 TriSurface ReadSurface(const std::string& path);
