@@ -166,7 +166,8 @@ class CosimParser {
   }
 
   // <node_set name=".." nodes="0 1 2"/> (0-based) or box="x0 y0 z0 x1 y1 z1" [mm];
-  // <facet_set name=".." box="..."/>: boundary facets with all corners in the box.
+  // <facet_set name=".." box="..."/>: boundary facets with all corners in the box;
+  // <facet_set name=".." nodes="..."/>: boundary facets whose 3 corners are all listed.
   void ParseSets(const XMLElement* parent) {
     Mesh& mesh = p_.model.mesh;
     x_.CheckChildren(parent, {"node_set", "facet_set"});
@@ -209,16 +210,33 @@ class CosimParser {
     }
     for (const XMLElement* e = parent->FirstChildElement("facet_set"); e;
          e = e->NextSiblingElement("facet_set")) {
-      x_.CheckAttributes(e, {"name", "box"});
+      x_.CheckAttributes(e, {"name", "box", "nodes"});
       const std::string name = x_.Str(e, "name");
-      const std::vector<double> b = box_of(e);
+      if (x_.Has(e, "nodes") == x_.Has(e, "box"))
+        x_.Fail(e, "needs exactly one of 'nodes' (0-based corner nodes) or 'box'");
       std::vector<Facet> facets;
-      for (const Facet& f : BoundaryFacets(mesh)) {
-        bool all = true;
-        for (int k = 0; k < 3; ++k) all = all && inside(b, mesh.nodes[f.nodes[k]]);
-        if (all) facets.push_back(f);
+      if (x_.Has(e, "box")) {
+        const std::vector<double> b = box_of(e);
+        for (const Facet& f : BoundaryFacets(mesh)) {
+          bool all = true;
+          for (int k = 0; k < 3; ++k) all = all && inside(b, mesh.nodes[f.nodes[k]]);
+          if (all) facets.push_back(f);
+        }
+        if (facets.empty()) x_.Fail(e, "facet set '" + name + "': no boundary facet in the box");
+      } else {
+        // Boundary facets whose three corner nodes are all listed (as the model
+        // builder writes its contact surfaces).
+        std::vector<char> listed(mesh.NumNodes(), 0);
+        for (const std::string& s : SplitList(x_.Str(e, "nodes"))) {
+          const long n = x_.ParseInt(e, "attribute 'nodes'", s);
+          if (n < 0 || n >= mesh.NumNodes())
+            x_.Fail(e, "attribute 'nodes': node " + s + " is outside [0, " + std::to_string(mesh.NumNodes()) + ")");
+          listed[n] = 1;
+        }
+        for (const Facet& f : BoundaryFacets(mesh))
+          if (listed[f.nodes[0]] && listed[f.nodes[1]] && listed[f.nodes[2]]) facets.push_back(f);
+        if (facets.empty()) x_.Fail(e, "facet set '" + name + "': no boundary facet has all its corners in 'nodes'");
       }
-      if (facets.empty()) x_.Fail(e, "facet set '" + name + "': no boundary facet in the box");
       mesh.facet_sets[name] = facets;
     }
   }

@@ -203,6 +203,30 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(CosimProblemErrorTest, TheReferenceInputParses) { EXPECT_EQ(ErrorOf(kGood), ""); }
 
+TEST(CosimProblemTest, FacetSetFromCornerNodesMatchesTheBoxSet) {
+  // The box x = 1 of a 1x1x1 box: the 4 corner nodes with x = 1 give the same 2 facets as the box rule.
+  const std::string gen = R"(<generate type="box" nx="1" ny="1" nz="1" lx="1" ly="1" lz="1"/>)";
+  const std::string with_sets = R"(<generate type="box" nx="1" ny="1" nz="1" lx="1" ly="1" lz="1">
+    <facet_set name="by_box" box="0.9 -1 -1 1.1 2 2"/>
+    <facet_set name="by_nodes" nodes="NODES"/>
+  </generate>)";
+  const Problem base = ParseCosimProblem(kGood, "test.xml", "");
+  std::string ids;
+  // Sets are read on the mesh as generated (Tet4, 8 nodes), before the Tet10 upgrade
+  // appends the mid-edge nodes, so corner indices are the same in both.
+  for (int n = 0; n < 8; ++n)
+    if (base.model.mesh.nodes[n].x() > 0.99) ids += std::to_string(n) + " ";
+  const Problem p = ParseCosimProblem(Replace(kGood, gen, Replace(with_sets, "NODES", ids)), "test.xml", "");
+  const auto& a = p.model.mesh.facet_sets.at("by_box");
+  const auto& b = p.model.mesh.facet_sets.at("by_nodes");
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].nodes, b[i].nodes);
+  EXPECT_NE(ErrorOf(Replace(kGood, gen, Replace(with_sets, "NODES", "0"))).find("no boundary facet has all its corners"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(kGood, gen, Replace(with_sets, "NODES", "99999"))).find("outside"), std::string::npos);
+}
+
 TEST(CosimProblemErrorTest, BadOgdenConventionOnAPresetIsNamed) {
   const std::string e = ErrorOf(Replace(kGood, "<material name=\"m\"><neo_hookean mu=\"1\"/><volumetric K=\"100\"/></material>",
                                         "<material name=\"m\" preset=\"muscle\" ogden_convention=\"ansys\"/>"));

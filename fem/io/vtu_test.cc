@@ -196,7 +196,7 @@ TEST(VtuWriterTest, RoundTripKeepsMeshAndFieldsExactly) {
   const std::vector<Field> cf = CellFields(m.NumElements());
   const std::string dir = std::string(COSIM_BINARY_DIR) + "/vtu_roundtrip";
   std::filesystem::create_directories(dir);
-  for (VtuFormat format : {VtuFormat::kAppendedRaw, VtuFormat::kBinary, VtuFormat::kAscii}) {
+  for (VtuFormat format : {VtuFormat::kAppendedRaw, VtuFormat::kBinary, VtuFormat::kBinaryZlib, VtuFormat::kAscii}) {
     SCOPED_TRACE(static_cast<int>(format));
     const std::string path = dir + "/cube_" + std::to_string(static_cast<int>(format)) + ".vtu";
     WriteVtu(path, m, u, pf, cf, format, 0.25);

@@ -65,6 +65,14 @@ class VtuBuilder {
         xml << " format=\"binary\">\n" << indent << "  " << Base64Encode(bytes) << "\n" << indent << "</DataArray>\n";
         break;
       }
+      case VtuFormat::kBinaryZlib: {
+        const std::string block = ZlibCompress(std::string_view(reinterpret_cast<const char*>(values.data()), n));
+        const uint64_t header[4] = {1, n, n, block.size()};
+        xml << " format=\"binary\">\n" << indent << "  "
+            << Base64Encode(std::string_view(reinterpret_cast<const char*>(header), sizeof(header)))
+            << Base64Encode(block) << "\n" << indent << "</DataArray>\n";
+        break;
+      }
       case VtuFormat::kAscii:
         xml << " format=\"ascii\">\n" << indent << " ";
         for (size_t i = 0; i < values.size(); ++i) {
@@ -201,7 +209,8 @@ void WriteVtu(const std::string& path, const Mesh& mesh, const Eigen::MatrixXd& 
   VtuBuilder b(format);
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\""
+      << (format == VtuFormat::kBinaryZlib ? " compressor=\"vtkZLibDataCompressor\"" : "") << ">\n"
       << "  <UnstructuredGrid>\n";
   if (!mesh.region_names.empty() || std::isfinite(time)) {
     xml << "    <FieldData>\n";

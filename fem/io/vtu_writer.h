@@ -2,8 +2,11 @@
 // ParaView.
 //
 // File layout (default kAppendedRaw): little endian, header_type UInt64,
-// uncompressed raw appended data; kBinary writes inline base64 instead and
-// kAscii plain text (both valid XML). Points are the reference coordinates
+// uncompressed raw appended data; kBinary writes inline base64 instead,
+// kBinaryZlib inline base64 of one zlib block per array
+// (compressor="vtkZLibDataCompressor": the header [1, n, n, compressed size]
+// and the block, each base64-encoded, for committed model files) and kAscii
+// plain text (all valid XML). Points are the reference coordinates
 // [mm] (Float64); cells VTK_TETRA (10) or VTK_QUADRATIC_TETRA (24).
 // PointData: "displacement" (3 components, mm; use ParaView's Warp By Vector)
 // when given, then the named point fields. CellData: "region" (Int32 region
@@ -27,7 +30,7 @@
 
 namespace cosim::fem::io {
 
-enum class VtuFormat { kAppendedRaw, kBinary, kAscii };
+enum class VtuFormat { kAppendedRaw, kBinary, kBinaryZlib, kAscii };
 
 // Writes one .vtu file (via a temporary file renamed into place).
 // displacement: NumNodes() x 3 [mm], or an empty matrix for none.
