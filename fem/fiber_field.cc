@@ -102,27 +102,64 @@ FiberField ComputeFiberField(const Mesh& mesh, const std::vector<int>& elements,
     if (dof[v] >= 0) f.potential[v] = x[dof[v]];
     else if (dof[v] == -1) f.potential[v] = fixed[v];
   }
-  // Gradients.
+  // Gradients; a point where grad phi vanishes gets a zero vector for now.
   f.min_gradient = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d centroid = Eigen::Vector3d::Constant(0.25);
-  auto grad_at = [&](std::span<const int> el, const Eigen::Vector3d& xi, int e) {
+  auto grad_at = [&](std::span<const int> el, const Eigen::Vector3d& xi) {
     double detJ = 0;
     const auto G = PhysicalGradients(mesh, el, xi, &detJ);
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (int a = 0; a < npe; ++a) g += f.potential[el[a]] * G.row(a).transpose();
     const double n = g.norm();
-    if (!(n > 0) || !std::isfinite(n))
-      throw std::invalid_argument(what + ": the potential gradient vanishes in element " + std::to_string(e) +
-                                  " (is the volume connected to both node sets?)");
+    if (!(n > 1e-12) || !std::isfinite(n)) return Eigen::Vector3d(Eigen::Vector3d::Zero());
     f.min_gradient = std::min(f.min_gradient, n);
     return Eigen::Vector3d(g / n);
   };
+  const size_t nq = rule.size();
   f.element_fiber.reserve(elements.size());
-  f.point_fiber.reserve(elements.size() * rule.size());
-  for (int e : elements) {
-    const auto el = mesh.Element(e);
-    f.element_fiber.push_back(grad_at(el, centroid, e));
-    for (const QuadraturePoint& qp : rule) f.point_fiber.push_back(grad_at(el, qp.xi, e));
+  f.point_fiber.reserve(elements.size() * nq);
+  std::vector<size_t> empty;
+  for (size_t i = 0; i < elements.size(); ++i) {
+    const auto el = mesh.Element(elements[i]);
+    f.element_fiber.push_back(grad_at(el, centroid));
+    for (const QuadraturePoint& qp : rule) f.point_fiber.push_back(grad_at(el, qp.xi));
+    bool zero = f.element_fiber.back().isZero();
+    for (size_t q = 0; q < nq; ++q) zero = zero || f.point_fiber[i * nq + q].isZero();
+    if (zero) empty.push_back(i);
+  }
+  // Fill zero-gradient elements from their node neighbours (a few sweeps).
+  if (!empty.empty()) {
+    std::vector<std::vector<size_t>> node_elems(nn);
+    for (size_t i = 0; i < elements.size(); ++i)
+      for (int v : mesh.Element(elements[i])) node_elems[v].push_back(i);
+    std::vector<char> missing(elements.size(), 0);
+    for (size_t i : empty) missing[i] = 1;
+    f.filled_elements = static_cast<int>(empty.size());
+    for (int sweep = 0; sweep < 10 && !empty.empty(); ++sweep) {
+      std::vector<size_t> still;
+      for (size_t i : empty) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (int v : mesh.Element(elements[i]))
+          for (size_t j : node_elems[v])
+            if (!missing[j]) sum += f.element_fiber[j];
+        if (sum.norm() > 1e-12) {
+          const Eigen::Vector3d d = sum.normalized();
+          f.element_fiber[i] = d;
+          for (size_t q = 0; q < nq; ++q)
+            if (f.point_fiber[i * nq + q].isZero()) f.point_fiber[i * nq + q] = d;
+          missing[i] = 2;  // filled in this sweep; usable from the next
+        } else {
+          still.push_back(i);
+        }
+      }
+      for (auto& m : missing)
+        if (m == 2) m = 0;
+      empty = still;
+    }
+    if (!empty.empty())
+      throw std::invalid_argument(what + ": the potential gradient vanishes in element " +
+                                  std::to_string(elements[empty.front()]) +
+                                  " and its neighbours (is the volume connected to both node sets?)");
   }
   return f;
 }

@@ -28,14 +28,19 @@ struct FiberField {
   // element's centroid, and at each point of StiffnessRule(mesh.element_type).
   std::vector<Eigen::Vector3d> element_fiber;
   std::vector<Eigen::Vector3d> point_fiber;  // elements.size() * points
-  double min_gradient = 0.0;  // smallest |grad phi| at a point [1/mm]
+  double min_gradient = 0.0;  // smallest non-zero |grad phi| at a point [1/mm]
+  // Elements whose nodes all carry the same Dirichlet value (an element lying
+  // entirely in an attachment area) have grad phi = 0: they take the mean
+  // fibre of the elements sharing a node with them. Their count:
+  int filled_elements = 0;
 };
 
 // elements: the elements of one volume (0-based, e.g. the elements of one
 // MTU). inflow / outflow: node indices (nodes of those elements). Throws
 // std::invalid_argument naming `what` when a set is empty, the sets overlap,
 // an index is out of range, or the gradient vanishes at a point (a volume not
-// connected to both sets). The solve is deterministic.
+// connected to both sets; an element inside one attachment area is filled from its
+// neighbours, see filled_elements). The solve is deterministic.
 FiberField ComputeFiberField(const Mesh& mesh, const std::vector<int>& elements,
                              const std::vector<int>& inflow, const std::vector<int>& outflow,
                              const std::string& what = "fiber field");

@@ -143,3 +143,26 @@ TEST(FiberFieldTest, AssignFibersFillsOnlyTheGivenElements) {
 
 }  // namespace
 }  // namespace cosim::fem
+
+namespace cosim::fem {
+namespace {
+
+TEST(FiberFieldTest, ElementInsideAnAttachmentTakesItsNeighboursFibre) {
+  // Every node of element 0 is an inflow node: grad phi = 0 there, so it takes the
+  // mean fibre of the elements sharing a node with it (here close to e_z).
+  Mesh m = MakeCylinder(3, 6, 5.0, 30.0);
+  std::vector<int> in = m.node_sets.at("zmin");
+  for (int v : m.Element(0)) in.push_back(v);
+  std::sort(in.begin(), in.end());
+  in.erase(std::unique(in.begin(), in.end()), in.end());
+  std::vector<int> all(m.NumElements());
+  for (int e = 0; e < m.NumElements(); ++e) all[e] = e;
+  const FiberField f = ComputeFiberField(m, all, in, m.node_sets.at("zmax"));
+  EXPECT_GE(f.filled_elements, 1);
+  EXPECT_NEAR(f.element_fiber[0].norm(), 1.0, 1e-12);
+  EXPECT_GT(f.element_fiber[0].z(), 0.7);
+  for (const auto& d : f.point_fiber) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace cosim::fem
