@@ -9,6 +9,7 @@ project(cosim VERSION 0.1.0 LANGUAGES C CXX)
 #   cosim::multibody  Simbody skeleton, OpenSim/URDF models, scaling, IK
 #   cosim::emg        EMG signal processing (no FE, no Simbody)
 #   cosim::coupling   activation dynamics (SUNDIALS) and the co-simulation loop
+#   cosim::meshing    model builder: surface repair, remeshing, TetGen, registration
 #   cosim             one command-line executable over the libraries
 
 set(CMAKE_CXX_STANDARD 20)
@@ -125,11 +126,18 @@ cosim_add_module(coupling coupling DEPS
   SUNDIALS::sunmatrixdense_static
   cosim_fem cosim_fem_io cosim_multibody cosim_emg cosim_experiments)
 
+# The model builder (cosim model build). TetGen (AGPL-3.0, Debian libtet1.5-dev) is
+# linked here only, never into cosim::fem.
+find_library(TETGEN_LIBRARY tet REQUIRED)
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+cosim_add_module(meshing meshing DEPS cosim_fem cosim_fem_io cosim_multibody ${TETGEN_LIBRARY})
+target_include_directories(cosim_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
+
 # The command-line tool.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(cosim ${cli_srcs})
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
-target_link_libraries(cosim PRIVATE cosim_coupling)
+target_link_libraries(cosim PRIVATE cosim_coupling cosim_meshing)
 set_target_properties(cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS cosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -139,7 +147,7 @@ if(COSIM_BUILD_TESTS)
   if(xtests)
     add_executable(integration_tests ${xtests})
     target_compile_options(integration_tests PRIVATE ${COSIM_WARNINGS})
-    target_link_libraries(integration_tests PRIVATE cosim_coupling GTest::gtest GTest::gtest_main)
+    target_link_libraries(integration_tests PRIVATE cosim_coupling cosim_meshing GTest::gtest GTest::gtest_main)
     target_compile_definitions(integration_tests PRIVATE
       COSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       COSIM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"

@@ -15,6 +15,7 @@ int IkCommand(const Args&);     // cli/cmd_ik.cc
 int ScaleCommand(const Args&);  // cli/cmd_scale.cc
 int ExperimentCommand(const Args&);  // cli/cmd_experiment.cc
 int MaterialCommand(const Args&);    // cli/cmd_material.cc
+int ModelCommand(const Args&);       // cli/cmd_model.cc
 }  // namespace cosim::cli
 
 namespace {
@@ -28,6 +29,7 @@ const Command kCommands[] = {
     {"scale", "scale a model from a static trial, place markers", cosim::cli::ScaleCommand},
     {"experiment", "simple-muscle experiments: force-length, transverse, calibrate", cosim::cli::ExperimentCommand},
     {"material", "material checks: strong ellipticity along standard paths", cosim::cli::MaterialCommand},
+    {"model", "build an FE model from segmented surfaces and a skeleton", cosim::cli::ModelCommand},
     {"version", "print the version", [](const cosim::cli::Args&) {
        std::printf("cosim 0.1.0\n");
        return 0;

@@ -17,7 +17,7 @@ packages=(
   libsimbody-dev           # multibody dynamics, IK (multibody)
   libsundials-dev          # CVODE (coupling: activation dynamics)
   liburdfdom-dev           # URDF models (multibody)
-  libtet1.5-dev            # TetGen (mesh generation)
+  libtet1.5-dev            # TetGen (tetrahedral meshes in cosim::meshing / cosim model build; AGPL-3.0, never linked into cosim::fem)
   libgtest-dev googletest  # tests
   libbenchmark-dev         # benchmarks
 )
