@@ -666,11 +666,9 @@ BuildResult BuildModel(const ModelConfig& config, const BuildOptions& opt) {
   const std::string base = "shoulder_" + res.name;
   const std::string vtu = base + ".vtu";
   std::vector<fem::io::Field> pf = {{"potential", 1, b.node_potential}};
-  std::vector<double> mtu_id(b.mesh.NumElements());
-  for (size_t m = 0; m < b.elem_range.size(); ++m)
-    for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) mtu_id[e] = static_cast<double>(m);
-  std::vector<fem::io::Field> cf = {{"mtu", 1, mtu_id}};
-  fem::io::WriteVtu(opt.out_dir + "/" + vtu, b.mesh, Eigen::MatrixXd(), pf, cf, fem::io::VtuFormat::kBinaryZlib);
+  // (The MTU of an element is the prefix of its region name; no extra field, to keep
+  // the committed files small.)
+  fem::io::WriteVtu(opt.out_dir + "/" + vtu, b.mesh, Eigen::MatrixXd(), pf, {}, fem::io::VtuFormat::kBinaryZlib);
   {
     std::ofstream pvd(opt.out_dir + "/" + base + ".pvd");
     pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"

@@ -63,9 +63,9 @@
   <resolution name="coarse" voxel="1.0" smoothing="1.0" muscle_edge="16" bone_edge="6"
               radius_edge="2.0" min_dihedral="0" remesh_iterations="8"
               closing="1.5" opening="2.0" thickness_fraction="1.5" min_edge="5" contact_edge="13" gap="1.5"/>
-  <resolution name="default" voxel="0.7" smoothing="0.8" muscle_edge="5" bone_edge="3"
+  <resolution name="default" voxel="0.7" smoothing="0.8" muscle_edge="7" bone_edge="3.5"
               radius_edge="1.6" min_dihedral="0" remesh_iterations="10"
-              closing="1.0" opening="0.7" thickness_fraction="0.6" min_edge="2" contact_edge="5"/>
+              closing="1.0" opening="0.7" thickness_fraction="0.8" min_edge="2.5" contact_edge="6"/>
 
   <notice>Geometry derived from BodyParts3D, (c) The Database Center for Life Science licensed under CC Attribution-Share Alike 2.1 Japan. Derived meshes are shared alike (CC BY-SA 2.1 JP).</notice>
   <notice>Skeleton: Wu et al. (2016) shoulder model (pyomeca/biobuddy, MIT). DAS3 paths: Chadwick et al. (2014) IEEE TBME 61(7):1947-56 (AbdnBiomechEng/arm-model, MIT).</notice>
