@@ -32,29 +32,15 @@ std::string TempDir(const std::string& tag) {
   return t;
 }
 
-class ShoulderCoarse : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(TempDir("shoulder_coarse"));
-    const meshing::ModelConfig c = meshing::ReadModelConfig(kModelDir + "/shoulder_model.xml");
-    meshing::BuildOptions o;
-    o.resolution = "coarse";
-    o.out_dir = *dir_;
-    o.render = false;
-    result_ = new meshing::BuildResult(meshing::BuildModel(c, o));
-  }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(*dir_);
-    delete dir_;
-    delete result_;
-  }
-  static std::string* dir_;
-  static meshing::BuildResult* result_;
+// One build, several checks (ctest runs every TEST in its own process, so a
+// fixture would rebuild the model once per test).
+struct Built {
+  std::string* dir_;
+  meshing::BuildResult* result_;
 };
-std::string* ShoulderCoarse::dir_ = nullptr;
-meshing::BuildResult* ShoulderCoarse::result_ = nullptr;
 
-TEST_F(ShoulderCoarse, RebuildReproducesTheCommittedFiles) {
+void RebuildReproducesTheCommittedFiles(const Built& b) {
+  const std::string* dir_ = b.dir_;
   const auto ref = fem::io::ReadVtuData(kModelDir + "/coarse/shoulder_coarse.vtu");
   const auto now = fem::io::ReadVtuData(*dir_ + "/shoulder_coarse.vtu");
   ASSERT_EQ(now.mesh.NumNodes(), ref.mesh.NumNodes());
@@ -71,7 +57,8 @@ TEST_F(ShoulderCoarse, RebuildReproducesTheCommittedFiles) {
   EXPECT_EQ(test::Slurp(*dir_ + "/shoulder_coarse.xml"), test::Slurp(kModelDir + "/coarse/shoulder_coarse.xml"));
 }
 
-TEST_F(ShoulderCoarse, MtuVolumesWithinTwoPercentOfTheSourceSurfaces) {
+void MtuVolumesWithinTwoPercentOfTheSourceSurfaces(const Built& b) {
+  const meshing::BuildResult* result_ = b.result_;
   ASSERT_EQ(result_->mtus.size(), 4u);
   for (const auto& m : result_->mtus) {
     EXPECT_NEAR(m.fe_volume / m.source_volume, 1.0, 0.02) << m.name;
@@ -97,7 +84,9 @@ bool Inside(const fem::TriSurface& s, const Eigen::Vector3d& p) {
   return crossings % 2 == 1;
 }
 
-TEST_F(ShoulderCoarse, NoMuscleNodeInsideABone) {
+void NoMuscleNodeInsideABone(const Built& b) {
+  const std::string* dir_ = b.dir_;
+  const meshing::BuildResult* result_ = b.result_;
   int inside = 0;
   for (const char* bone : {"scapula", "humerus", "clavicle"}) {
     const fem::TriSurface s = fem::io::ReadSurface(*dir_ + "/bones/" + bone + ".obj");
@@ -107,7 +96,8 @@ TEST_F(ShoulderCoarse, NoMuscleNodeInsideABone) {
   for (const auto& m : result_->mtus) EXPECT_GT(m.min_bone_distance, 0.0) << m.name;
 }
 
-TEST_F(ShoulderCoarse, ValidElementsAndStressFreeAtQref) {
+void ValidElementsAndStressFreeAtQref(const Built& b) {
+  const std::string* dir_ = b.dir_;
   fem::io::Problem p = fem::io::ReadProblem(*dir_ + "/shoulder_coarse.xml");  // validates the mesh
   EXPECT_EQ(p.model.mesh.element_type, fem::ElementType::kTet10);
   EXPECT_GT(p.contact_pairs.size(), 4u);
@@ -117,6 +107,35 @@ TEST_F(ShoulderCoarse, ValidElementsAndStressFreeAtQref) {
   ASSERT_TRUE(r.converged) << r.reason;
   EXPECT_LT(state.u.cwiseAbs().maxCoeff(), 1e-9);  // no load, attachments held: u = 0
   EXPECT_LT(solver.internal_force().cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressFree) {
+  Built b{new std::string(TempDir("shoulder_coarse")), nullptr};
+  const meshing::ModelConfig c = meshing::ReadModelConfig(kModelDir + "/shoulder_model.xml");
+  meshing::BuildOptions o;
+  o.resolution = "coarse";
+  o.out_dir = *b.dir_;
+  o.render = false;
+  b.result_ = new meshing::BuildResult(meshing::BuildModel(c, o));
+  {
+    SCOPED_TRACE("rebuild reproduces the committed files");
+    RebuildReproducesTheCommittedFiles(b);
+  }
+  {
+    SCOPED_TRACE("MTU volumes within 2 % of the source surfaces");
+    MtuVolumesWithinTwoPercentOfTheSourceSurfaces(b);
+  }
+  {
+    SCOPED_TRACE("no muscle node inside a bone");
+    NoMuscleNodeInsideABone(b);
+  }
+  {
+    SCOPED_TRACE("valid elements, stress-free at q_ref");
+    ValidElementsAndStressFreeAtQref(b);
+  }
+  std::filesystem::remove_all(*b.dir_);
+  delete b.dir_;
+  delete b.result_;
 }
 
 TEST(ShoulderModelInput, BadInputNamesTheFile) {
