@@ -241,11 +241,14 @@ void Attachments(Build& b) {
         // segmentation): the surface nodes within 4 mm of the nearest one to the path end.
         rule = "nearest to the path end (no bone contact within " + Fmt(b.c.contact_distance, 1) + " mm)";
         set.clear();
+        // The surface nodes within 4 mm of the one nearest the path end, and at
+        // least the 12 nearest (a coarse mesh would otherwise attach at a point).
         for (const auto& e : ends) {
-          double d0 = 1e300;
-          for (int v : surf) d0 = std::min(d0, (b.mesh.nodes[v] - e).norm());
-          for (int v : surf)
-            if ((b.mesh.nodes[v] - e).norm() < d0 + 4.0) set.push_back(v);
+          std::vector<std::pair<double, int>> by_distance;
+          for (int v : surf) by_distance.emplace_back((b.mesh.nodes[v] - e).norm(), v);
+          std::sort(by_distance.begin(), by_distance.end());
+          for (size_t i = 0; i < by_distance.size(); ++i)
+            if (i < 12 || by_distance[i].first < by_distance.front().first + 4.0) set.push_back(by_distance[i].second);
         }
         std::sort(set.begin(), set.end());
         set.erase(std::unique(set.begin(), set.end()), set.end());
