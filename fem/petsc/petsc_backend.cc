@@ -299,6 +299,13 @@ class PetscBackend : public LinearBackend {
       } else if (opt_.preconditioner == "mumps") {
         COSIM_PETSC(PCSetType(pc, symmetric ? PCCHOLESKY : PCLU));
         COSIM_PETSC(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+        // MUMPS's symmetric-indefinite factorisation pivots dynamically and can
+        // outgrow the workspace its analysis estimated (INFOG(1) = -9, seen
+        // under 4 processes on 2 cores): 100 % extra instead of 20 % (ICNTL(14)),
+        // unless the user set it (PETSC_OPTIONS).
+        PetscBool set = PETSC_FALSE;
+        COSIM_PETSC(PetscOptionsHasName(nullptr, nullptr, "-mat_mumps_icntl_14", &set));
+        if (!set) COSIM_PETSC(PetscOptionsSetValue(nullptr, "-mat_mumps_icntl_14", "100"));
       } else {
         COSIM_PETSC(PCSetType(pc, PCNONE));
       }
