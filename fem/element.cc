@@ -170,7 +170,7 @@ ElementFields ComputeElementFields(const ElementInput& in) {
   f.J = v / V;
   const double p = in.material->volumetric.dU(f.J);
   Mat3 sigma_matrix = Mat3::Zero();
-  double fiber_stretch = 0, fiber_stress = 0;
+  double fiber_stretch = 0, fiber_stress = 0, fiber_active = 0;
   for (int q = 0; q < nq; ++q) {
     const PointKinematics& k = pk[q];
     MaterialPointInput mp;
@@ -194,6 +194,13 @@ ElementFields ComputeElementFields(const ElementInput& in) {
       const double lam = fa.norm();
       fiber_stretch += w * lam;
       fiber_stress += w * (fa.dot(sf * fa) / (lam * lam));
+      if (in.activation > 0) {
+        MaterialPointInput passive = mp;
+        passive.activation = 0;
+        const Mat3 S_active = S_total - EvaluateIsochoric(*in.material, passive).S;
+        const Mat3 sa = k.F * S_active * k.F.transpose() / k.J;
+        fiber_active += w * (fa.dot(sa * fa) / (lam * lam));
+      }
     } else {
       fiber_stretch += w;
     }
@@ -203,6 +210,8 @@ ElementFields ComputeElementFields(const ElementInput& in) {
   f.von_mises_matrix = std::sqrt(1.5 * (dev.array() * dev.array()).sum());
   f.fiber_stretch = fiber_stretch;
   f.fiber_stress = fiber_stress;
+  f.fiber_stress_active = fiber_active;
+  f.fiber_stress_passive = fiber_stress - fiber_active;
   return f;
 }
 

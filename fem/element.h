@@ -67,6 +67,10 @@ struct ElementFields {
   double von_mises_matrix = 0.0;         // von Mises of the isotropic matrix parts' stress [MPa]
   double fiber_stretch = 1.0;            // |F a0| (1 if no fiber)
   double fiber_stress = 0.0;             // a . sigma_fiber a, fiber parts (incl. active) [MPa]
+  // fiber_stress split: the active part (total minus the same state at zero
+  // activation) and the passive rest [MPa].
+  double fiber_stress_active = 0.0;
+  double fiber_stress_passive = 0.0;
 };
 ElementFields ComputeElementFields(const ElementInput& in);
 

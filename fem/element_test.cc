@@ -134,6 +134,41 @@ TEST(ElementTest, FoldedTet10CornerIsReported) {
   EXPECT_EQ(out.status, ElementStatus::kInverted);
 }
 
+// Homogeneous isochoric stretch lambda along the fiber of an active muscle
+// element: the active part of the fiber stress is the GWM law's T(Ca, lambda)
+// (Kirchhoff measure, J = 1), and the passive part is the fiber stress of the
+// same state at zero activation.
+TEST(ElementTest, FiberStressSplitsIntoTheActiveLawAndThePassiveRest) {
+  Material mat;
+  mat.parts = {NeoHookean{0.05}, HgoFiber{0.18, 5.0}};
+  ActiveFiber act;
+  act.law.tau_max = 0.3;
+  mat.parts.push_back(act);
+  mat.volumetric.K = 100;
+  const Eigen::Vector3d X[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const Eigen::Vector3d fibers[4] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(),
+                                     Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX()};
+  for (double lambda : {0.9, 1.0, 1.15}) {
+    const Eigen::Matrix3d F = Eigen::Vector3d(lambda, 1 / std::sqrt(lambda), 1 / std::sqrt(lambda)).asDiagonal();
+    Eigen::Vector3d u[4];
+    for (int a = 0; a < 4; ++a) u[a] = F * X[a] - X[a];
+    ElementInput in;
+    in.type = ElementType::kTet4;
+    in.X = X;
+    in.u = u;
+    in.material = &mat;
+    in.fibers = fibers;
+    in.activation = 0.6;
+    const ElementFields f = ComputeElementFields(in);
+    in.activation = 0.0;
+    const ElementFields f0 = ComputeElementFields(in);
+    EXPECT_NEAR(f.fiber_stress_active, act.law.StressFromActivation(0.6, lambda), 1e-12) << lambda;
+    EXPECT_NEAR(f.fiber_stress_passive, f0.fiber_stress, 1e-12) << lambda;
+    EXPECT_NEAR(f.fiber_stress_active + f.fiber_stress_passive, f.fiber_stress, 1e-14);
+    EXPECT_DOUBLE_EQ(f0.fiber_stress_active, 0.0);
+  }
+}
+
 TEST(ShapeTest, MassIntegralsAreExact) {
   // Tet4: V/20 (1 + delta_ab) with V = 1/6.
   const Eigen::MatrixXd M4 = ReferenceMassIntegrals(ElementType::kTet4);

@@ -20,8 +20,9 @@ using tinyxml2::XMLElement;
 
 const std::vector<std::string>& KnownOutputFields() {
   static const std::vector<std::string> k = {"displacement", "J", "stress", "von_mises",
-                                             "fiber_stretch", "fiber_stress", "activation",
-                                             "region", "fiber", "contact_pressure"};
+                                             "fiber_stretch", "fiber_stress", "fiber_stress_active",
+                                             "fiber_stress_passive", "activation", "region", "fiber",
+                                             "contact_pressure"};
   return k;
 }
 

@@ -74,6 +74,10 @@ void ComputeFields(const Problem& problem, const Solver& solver, const State& st
     else if (name == "von_mises") scalar("von_mises", [&](int e) { return ef[e].von_mises_matrix; });
     else if (name == "fiber_stretch") scalar("fiber_stretch", [&](int e) { return ef[e].fiber_stretch; });
     else if (name == "fiber_stress") scalar("fiber_stress", [&](int e) { return ef[e].fiber_stress; });
+    else if (name == "fiber_stress_active")
+      scalar("fiber_stress_active", [&](int e) { return ef[e].fiber_stress_active; });
+    else if (name == "fiber_stress_passive")
+      scalar("fiber_stress_passive", [&](int e) { return ef[e].fiber_stress_passive; });
     else if (name == "activation") {
       const std::vector<double> act = solver.AppliedElementActivation(state);
       scalar("activation", [&](int e) { return act[e]; });
@@ -95,50 +99,45 @@ void ComputeFields(const Problem& problem, const Solver& solver, const State& st
   for (const Field& f : *point_fields) CheckFinite(f, "point");
 }
 
-RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::ostream& log) {
-  const auto t_start = std::chrono::steady_clock::now();
-  RunSummary sum;
+// ---------------------------------------------------------------- FeSession
+
+FeSession::FeSession(const Problem& problem, const RunOptions& options, const SolverOptions* solver_options)
+    : problem_(problem),
+      options_(options),
+      root_(!options.comm || options.comm->Rank() == 0),
+      solver_(problem.model, solver_options ? *solver_options : problem.options, options.comm) {
   if (options.out_dir.empty()) throw std::runtime_error("run: no output folder (--out DIR)");
-  const bool root = !options.comm || options.comm->Rank() == 0;
-  if (root) fs::create_directories(options.out_dir);
+  if (root_) fs::create_directories(options.out_dir);
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const Model& model = problem.model;
   const Mesh& mesh = model.mesh;
-  Solver solver(model, problem.options, options.comm);
-  State state = State::Zero(model);
   // Contact: one Contact for all pairs (surfaces and pairs from <contact>).
-  std::unique_ptr<Contact> contact;
-  std::unique_ptr<std::ofstream> contact_csv;
   if (!problem.contact_pairs.empty()) {
-    contact = std::make_unique<Contact>(model);
-    for (const RigidSurface& r : problem.rigid_surfaces) contact->AddRigidSurface(r);
-    for (const ContactPairParams& cp : problem.contact_pairs) contact->AddPair(cp);
-    solver.AddContributor(contact.get());
+    contact_ = std::make_unique<Contact>(model);
+    for (const RigidSurface& r : problem.rigid_surfaces) contact_->AddRigidSurface(r);
+    for (const ContactPairParams& cp : problem.contact_pairs) contact_->AddPair(cp);
+    solver_.AddContributor(contact_.get());
   }
-  if (contact && root) {
+  if (!root_) return;  // only process 0 writes
+  if (contact_) {
     const std::string path = (fs::path(options.out_dir) / "contact.csv").string();
-    contact_csv = std::make_unique<std::ofstream>(path, std::ios::trunc);
-    if (!*contact_csv) throw std::runtime_error(path + ": cannot create the contact file");
-    *contact_csv << "# per contact pair and converged step: force on the slave body [N], sum of "
-                    "nodal normal forces [N], max penetration [mm], contact area [mm^2], "
-                    "energy [mJ], active points\n"
-                 << "time,pair,Fx,Fy,Fz,normal_force,max_penetration,area,energy,active_points\n";
-    contact_csv->flush();
-    sum.files.push_back(path);
+    contact_csv_ = std::make_unique<std::ofstream>(path, std::ios::trunc);
+    if (!*contact_csv_) throw std::runtime_error(path + ": cannot create the contact file");
+    *contact_csv_ << "# per contact pair and converged step: force on the slave body [N], sum of "
+                     "nodal normal forces [N], max penetration [mm], contact area [mm^2], "
+                     "energy [mJ], active points\n"
+                  << "time,pair,Fx,Fy,Fz,normal_force,max_penetration,area,energy,active_points\n";
+    contact_csv_->flush();
+    summary_.files.push_back(path);
   }
-
-  const std::string base = options.basename.empty()
-                               ? fs::path(problem.source).stem().string()
-                               : options.basename;
-  std::unique_ptr<VtuSeriesWriter> vtu;
-  if (problem.output.vtu && root) vtu = std::make_unique<VtuSeriesWriter>(options.out_dir, base);
-  bool want_disp = false;
-  for (const std::string& f : problem.output.fields) want_disp |= f == "displacement";
-
-  // Reaction CSV files.
-  std::vector<std::unique_ptr<std::ofstream>> csv;
+  const std::string base = options.basename.empty() ? fs::path(problem.source).stem().string()
+                                                    : options.basename;
+  if (problem.output.vtu) {
+    vtu_ = std::make_unique<VtuSeriesWriter>(options.out_dir, base);
+    summary_.pvd_path = vtu_->pvd_path();
+  }
+  for (const std::string& f : problem.output.fields) want_disp_ |= f == "displacement";
   for (const ReactionSpec& r : problem.reactions) {
-    if (!root) break;
     const std::string path = (fs::path(options.out_dir) / r.file).string();
     auto out = std::make_unique<std::ofstream>(path, std::ios::trunc);
     if (!*out) throw std::runtime_error(path + ": cannot create the reaction file");
@@ -146,125 +145,126 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
          << ", " << Fmt(r.point(1)) << ", " << Fmt(r.point(2)) << ") mm [N mm]\n"
          << "time,Fx,Fy,Fz,Mx,My,Mz\n";
     out->flush();
-    sum.files.push_back(path);
-    csv.push_back(std::move(out));
+    summary_.files.push_back(path);
+    reaction_csv_.push_back(std::move(out));
   }
-  std::unique_ptr<LogfileWriter> logw;
-  if (!problem.log_records.empty() && root) {
-    logw = std::make_unique<LogfileWriter>(problem.log_records, options.out_dir, problem.logfile,
-                                           problem.node_ids, problem.element_ids,
-                                           mesh.NumNodes(), mesh.NumElements());
-    for (const std::string& p : logw->paths()) sum.files.push_back(p);
+  if (!problem.log_records.empty()) {
+    logfile_ = std::make_unique<LogfileWriter>(problem.log_records, options.out_dir, problem.logfile,
+                                               problem.node_ids, problem.element_ids, mesh.NumNodes(),
+                                               mesh.NumElements());
+    for (const std::string& p : logfile_->paths()) summary_.files.push_back(p);
   }
+}
 
-  auto write_outputs = [&](const State& s, int step, bool fields) {
-    // Reactions.
-    sum.final_reactions.clear();
-    for (size_t i = 0; i < problem.reactions.size(); ++i) {
-      const Reaction r = solver.ReactionOn(problem.reactions[i].node_set, s,
-                                           problem.reactions[i].point);
-      if (!r.force.allFinite() || !r.moment.allFinite())
-        throw std::runtime_error("output: non-finite reaction on node set '" +
-                                 problem.reactions[i].node_set + "' at t = " + Fmt(s.time));
-      if (i >= csv.size()) continue;  // not the writing process
-      *csv[i] << Fmt(s.time) << "," << Fmt(r.force(0)) << "," << Fmt(r.force(1)) << ","
-              << Fmt(r.force(2)) << "," << Fmt(r.moment(0)) << "," << Fmt(r.moment(1)) << ","
-              << Fmt(r.moment(2)) << "\n";
-      csv[i]->flush();
-      sum.final_reactions.push_back(r);
+FeSession::~FeSession() = default;
+
+int FeSession::RigidSurfaceIndex(const std::string& name) const {
+  for (size_t i = 0; i < problem_.rigid_surfaces.size(); ++i)
+    if (problem_.rigid_surfaces[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool FeSession::IsOutputStep(const State& s, int step) const {
+  const StepControl& c = problem_.options.step;
+  const bool last = s.time >= c.end_time - 1e-12 * std::max(1.0, c.end_time);
+  bool must = false;
+  for (double t : c.must_points) must |= std::abs(t - s.time) <= 1e-12 * std::max(1.0, t);
+  return step == 0 || last || must || step % problem_.output.every == 0;
+}
+
+void FeSession::Write(const State& s, int step, bool fields, const std::vector<TriSurface>& surfaces) {
+  const Mesh& mesh = problem_.model.mesh;
+  // Reactions.
+  summary_.final_reactions.clear();
+  for (size_t i = 0; i < problem_.reactions.size(); ++i) {
+    const Reaction r = solver_.ReactionOn(problem_.reactions[i].node_set, s, problem_.reactions[i].point);
+    if (!r.force.allFinite() || !r.moment.allFinite())
+      throw std::runtime_error("output: non-finite reaction on node set '" + problem_.reactions[i].node_set +
+                               "' at t = " + Fmt(s.time));
+    summary_.final_reactions.push_back(r);
+    if (i >= reaction_csv_.size()) continue;  // not the writing process
+    *reaction_csv_[i] << Fmt(s.time) << "," << Fmt(r.force(0)) << "," << Fmt(r.force(1)) << ","
+                      << Fmt(r.force(2)) << "," << Fmt(r.moment(0)) << "," << Fmt(r.moment(1)) << ","
+                      << Fmt(r.moment(2)) << "\n";
+    reaction_csv_[i]->flush();
+  }
+  if (contact_ && contact_csv_) {
+    summary_.final_contact = contact_->PairReports();
+    for (const ContactPairReport& c : summary_.final_contact)
+      *contact_csv_ << Fmt(s.time) << "," << c.name << "," << Fmt(c.force(0)) << "," << Fmt(c.force(1))
+                    << "," << Fmt(c.force(2)) << "," << Fmt(c.normal_force) << ","
+                    << Fmt(c.max_penetration) << "," << Fmt(c.area) << "," << Fmt(c.energy) << ","
+                    << c.active_points << "\n";
+    contact_csv_->flush();
+  }
+  if (!fields) return;
+  if (vtu_) {
+    std::vector<Field> pf, cf;
+    ComputeFields(problem_, solver_, s, &pf, &cf, contact_.get());
+    Eigen::MatrixXd disp;
+    if (want_disp_) {
+      if (!s.u.allFinite()) throw std::runtime_error("output: non-finite displacement");
+      disp = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(s.u.data(),
+                                                                                         mesh.NumNodes(), 3);
     }
-    if (contact && contact_csv) {
-      sum.final_contact = contact->PairReports();
-      for (const ContactPairReport& c : sum.final_contact)
-        *contact_csv << Fmt(s.time) << "," << c.name << "," << Fmt(c.force(0)) << ","
-                     << Fmt(c.force(1)) << "," << Fmt(c.force(2)) << "," << Fmt(c.normal_force)
-                     << "," << Fmt(c.max_penetration) << "," << Fmt(c.area) << ","
-                     << Fmt(c.energy) << "," << c.active_points << "\n";
-      contact_csv->flush();
-    }
-    if (!fields) return;
-    if (vtu) {
-      std::vector<Field> pf, cf;
-      ComputeFields(problem, solver, s, &pf, &cf, contact.get());
-      Eigen::MatrixXd disp;
-      if (want_disp) {
-        if (!s.u.allFinite()) throw std::runtime_error("output: non-finite displacement");
-        disp = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-            s.u.data(), mesh.NumNodes(), 3);
+    const std::string path = vtu_->Write(s.time, mesh, disp, pf, cf, surfaces);
+    summary_.files.push_back(path);
+    ++summary_.outputs_written;
+  }
+  if (logfile_ && step > 0) {
+    std::vector<ElementFields> ef;
+    bool need_elem = false;
+    for (const LogRecord& r : problem_.log_records) need_elem |= r.kind == LogRecord::Kind::kElement;
+    if (need_elem) ef = AllElementFields(solver_, s);
+    const Eigen::VectorXd& fi = solver_.internal_force();
+    const Eigen::VectorXd& fe = solver_.external_force();
+    logfile_->Write(step, s.time, [&](LogRecord::Kind kind, int i, const std::string& v) -> double {
+      if (kind == LogRecord::Kind::kNode) {
+        const char c = v.back();
+        const int d = c == 'x' ? 0 : c == 'y' ? 1 : 2;
+        if (v[0] == 'u') return s.u(3 * i + d);
+        if (v[0] == 'R') return fi.size() ? fi(3 * i + d) - fe(3 * i + d) : 0.0;
+        return mesh.nodes[i](d) + s.u(3 * i + d);  // x y z
       }
-      const std::string path = vtu->Write(s.time, mesh, disp, pf, cf);
-      sum.files.push_back(path);
-      ++sum.outputs_written;
-    }
-    if (logw && step > 0) {
-      std::vector<ElementFields> ef;
-      bool need_elem = false;
-      for (const LogRecord& r : problem.log_records) need_elem |= r.kind == LogRecord::Kind::kElement;
-      if (need_elem) ef = AllElementFields(solver, s);
-      const Eigen::VectorXd& fi = solver.internal_force();
-      const Eigen::VectorXd& fe = solver.external_force();
-      logw->Write(step, s.time, [&](LogRecord::Kind kind, int i, const std::string& v) -> double {
-        if (kind == LogRecord::Kind::kNode) {
-          const char c = v.back();
-          const int d = c == 'x' ? 0 : c == 'y' ? 1 : 2;
-          if (v[0] == 'u') return s.u(3 * i + d);
-          if (v[0] == 'R') return fi.size() ? fi(3 * i + d) - fe(3 * i + d) : 0.0;
-          return mesh.nodes[i](d) + s.u(3 * i + d);  // x y z
-        }
-        const ElementFields& f = ef[i];
-        if (v == "J") return f.J;
-        if (v == "sx") return f.cauchy(0, 0);
-        if (v == "sy") return f.cauchy(1, 1);
-        if (v == "sz") return f.cauchy(2, 2);
-        if (v == "sxy") return f.cauchy(0, 1);
-        if (v == "syz") return f.cauchy(1, 2);
-        return f.cauchy(0, 2);  // sxz
-      });
-    }
-  };
+      const ElementFields& f = ef[i];
+      if (v == "J") return f.J;
+      if (v == "sx") return f.cauchy(0, 0);
+      if (v == "sy") return f.cauchy(1, 1);
+      if (v == "sz") return f.cauchy(2, 2);
+      if (v == "sxy") return f.cauchy(0, 1);
+      if (v == "syz") return f.cauchy(1, 2);
+      return f.cauchy(0, 2);  // sxz
+    });
+  }
+}
 
-  write_outputs(state, 0, true);
-  if (vtu) sum.pvd_path = vtu->pvd_path();
-  int step = 0;
-  auto observer = [&](const State& s, const StepReport& rep) {
-    ++step;
-    if (options.verbose && root) {
-      log << "  residual history [N]:";
-      for (double r : rep.residual_history) log << " " << Fmt(r);
-      log << "\n";
-    }
-    const bool last = s.time >= problem.options.step.end_time - 1e-12 * std::max(1.0, problem.options.step.end_time);
-    bool must = false;
-    for (double t : problem.options.step.must_points) must |= std::abs(t - s.time) <= 1e-12 * std::max(1.0, t);
-    write_outputs(s, step, last || must || step % problem.output.every == 0);
-  };
-  sum.result = solver.Run(&state, observer, options.quiet || !root ? nullptr : &log);
-  if (!root) return sum;  // process 0 reports
-
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+std::string FeSession::Summary(const RunResult& result, const State& state, double wall) const {
+  const Problem& problem = problem_;
+  const Mesh& mesh = problem.model.mesh;
+  const Solver& solver = solver_;
+  const RunSummary& sum = summary_;
   std::ostringstream s;
-  if (sum.result.completed) {
-    s << "completed: " << sum.result.steps << " steps to t = " << Fmt(sum.result.final_time)
-      << " s (" << sum.result.failed_attempts << " failed attempts, cut back), " << Fmt(wall)
+  if (result.completed) {
+    s << "completed: " << result.steps << " steps to t = " << Fmt(result.final_time)
+      << " s (" << result.failed_attempts << " failed attempts, cut back), " << Fmt(wall)
       << " s wall, " << mesh.NumElements() << " elements, " << mesh.NumNodes() << " nodes\n";
-    const RunResult& r = sum.result;
-    s << "solver: " << Name(problem.options.newton.method) << ", predictor "
-      << Name(problem.options.newton.predictor) << ", linear " << solver.linear().Name() << "; "
+    const RunResult& r = result;
+    s << "solver: " << Name(solver.options().newton.method) << ", predictor "
+      << Name(solver.options().newton.predictor) << ", linear " << solver.linear().Name() << "; "
       << r.iterations << " Newton iterations, " << r.factorizations << " factorisations";
     if (r.linear_iterations) s << ", " << r.linear_iterations << " Krylov iterations";
     s << "; assembly " << Fmt(r.assemble_seconds) << " s, factorisation " << Fmt(r.factor_seconds)
       << " s, solves " << Fmt(r.solve_seconds) << " s, symbolic analysis " << Fmt(r.analyze_seconds)
       << " s\n";
   } else {
-    const StepReport& f = sum.result.last_failure;
-    s << "FAILED at t = " << Fmt(sum.result.final_time) << " s after " << sum.result.steps
-      << " converged steps: " << sum.result.reason << "\n";
+    const StepReport& f = result.last_failure;
+    s << "FAILED at t = " << Fmt(result.final_time) << " s after " << result.steps
+      << " converged steps: " << result.reason << "\n";
     s << "  last failed step: t = " << Fmt(f.time) << ", dt = " << Fmt(f.dt);
     if (f.element >= 0) s << ", element " << f.element + 1 << " (1-based)";
     s << ", min J = " << Fmt(f.min_J) << "\n  residual history [N]:";
     for (double r : f.residual_history) s << " " << Fmt(r);
-    s << "\n  the output of the last converged step (t = " << Fmt(sum.result.final_time)
+    s << "\n  the output of the last converged step (t = " << Fmt(result.final_time)
       << " s) is kept\n";
     // Is the material still strongly elliptic there? (A failure that no step
     // size fixes is often a material or structural instability; see
@@ -305,11 +305,47 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
       << ", " << Fmt(c.force(2)) << ") N, max penetration " << Fmt(c.max_penetration)
       << " mm, area " << Fmt(c.area) << " mm^2, energy " << Fmt(c.energy) << " mJ\n";
   if (!sum.pvd_path.empty()) s << "fields: " << sum.pvd_path << " (" << sum.outputs_written << " outputs)\n";
-  log << s.str();
+  return s.str();
+}
+
+void FeSession::WriteSummary(const std::string& text) {
+  if (!root_) return;
+  const std::string path = (fs::path(options_.out_dir) / "summary.txt").string();
+  std::ofstream f(path);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error(path + ": cannot write the summary");
+  summary_.files.push_back(path);
+}
+
+// --------------------------------------------------------------- RunProblem
+
+RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::ostream& log) {
+  const auto t_start = std::chrono::steady_clock::now();
+  FeSession session(problem, options);
+  Solver& solver = session.solver();
+  State state = State::Zero(problem.model);
+  session.Write(state, 0, true);
+  int step = 0;
+  auto observer = [&](const State& s, const StepReport& rep) {
+    ++step;
+    if (options.verbose && session.root()) {
+      log << "  residual history [N]:";
+      for (double r : rep.residual_history) log << " " << Fmt(r);
+      log << "\n";
+    }
+    session.Write(s, step, session.IsOutputStep(s, step));
+  };
+  RunResult result = solver.Run(&state, observer, options.quiet || !session.root() ? nullptr : &log);
+  RunSummary sum = session.summary();
+  sum.result = result;
+  if (!session.root()) return sum;  // process 0 reports
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::string text = session.Summary(result, state, wall);
+  log << text;
   log.flush();
-  const std::string summary_path = (fs::path(options.out_dir) / "summary.txt").string();
-  std::ofstream(summary_path) << s.str();
-  sum.files.push_back(summary_path);
+  session.WriteSummary(text);
+  sum.files = session.summary().files;
   return sum;
 }
 

@@ -9,11 +9,15 @@
 // value stops the run with an error naming the field and item.
 #pragma once
 
+#include <fstream>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "fem/io/field.h"
+#include "fem/io/logfile.h"
+#include "fem/io/vtu_writer.h"
 #include "fem/io/problem.h"
 #include "fem/solver.h"
 
@@ -37,6 +41,51 @@ struct RunSummary {
   std::vector<Reaction> final_reactions;  // one per Problem::reactions entry
   std::string pvd_path;
   std::vector<std::string> files;  // everything written
+};
+
+// The FE side of a run, wired once for `cosim run` and the co-simulation:
+// the solver (with the problem's SolverOptions, or `solver_options` when
+// given), the contact of <contact>, and the output writers (VTU/PVD series,
+// reaction and contact CSVs, FEBio logfiles, summary). Only process 0 of a
+// distributed run writes. Throws std::runtime_error for I/O problems.
+class FeSession {
+ public:
+  FeSession(const Problem& problem, const RunOptions& options,
+            const SolverOptions* solver_options = nullptr);
+  ~FeSession();
+  FeSession(const FeSession&) = delete;
+  FeSession& operator=(const FeSession&) = delete;
+
+  Solver& solver() { return solver_; }
+  const Solver& solver() const { return solver_; }
+  Contact* contact() { return contact_.get(); }  // nullptr without <contact>
+  const Problem& problem() const { return problem_; }
+  bool root() const { return root_; }
+  // Index of a rigid contact surface by name (Problem::rigid_surfaces), -1 if none.
+  int RigidSurfaceIndex(const std::string& name) const;
+  // Whether converged step `step` (0 = the initial state) writes fields
+  // (<output every>, must points, the last step).
+  bool IsOutputStep(const State& s, int step) const;
+  // Reactions and contact rows of state s, and with `fields` the VTU
+  // fields; `surfaces` (bones at their current pose) go into the same PVD.
+  void Write(const State& s, int step, bool fields, const std::vector<TriSurface>& surfaces = {});
+  // The summary text of a finished run, and writing it to summary.txt.
+  std::string Summary(const RunResult& result, const State& state, double wall_seconds) const;
+  void WriteSummary(const std::string& text);
+  const RunSummary& summary() const { return summary_; }
+
+ private:
+  const Problem& problem_;
+  RunOptions options_;
+  bool root_;
+  Solver solver_;
+  std::unique_ptr<Contact> contact_;
+  std::unique_ptr<std::ofstream> contact_csv_;
+  std::unique_ptr<VtuSeriesWriter> vtu_;
+  std::vector<std::unique_ptr<std::ofstream>> reaction_csv_;
+  std::unique_ptr<LogfileWriter> logfile_;
+  bool want_disp_ = false;
+  RunSummary summary_;
 };
 
 // Progress and the final summary go to `log`. Throws std::runtime_error for

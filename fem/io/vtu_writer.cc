@@ -1,5 +1,6 @@
 #include "fem/io/vtu_writer.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -256,6 +257,56 @@ void WriteVtu(const std::string& path, const Mesh& mesh, const Eigen::MatrixXd& 
   });
 }
 
+void WriteSurfaceVtu(const std::string& path, const TriSurface& surface, VtuFormat format, double time) {
+  const int nv = static_cast<int>(surface.vertices.size());
+  const int nt = static_cast<int>(surface.triangles.size());
+  std::vector<double> xyz(3 * static_cast<size_t>(nv));
+  for (int i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) xyz[3 * i + k] = surface.vertices[i][k];
+  CheckFinite(path, "surface '" + surface.name + "' vertices", "vertex", xyz, 3);
+  std::vector<int32_t> conn(3 * static_cast<size_t>(nt));
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int v = surface.triangles[t][k];
+      if (v < 0 || v >= nv)
+        throw std::invalid_argument(path + ": surface '" + surface.name + "' triangle " +
+                                    std::to_string(t + 1) + " refers to vertex " + std::to_string(v + 1) +
+                                    " of " + std::to_string(nv));
+      conn[3 * t + k] = v;
+    }
+  std::vector<int64_t> offsets(nt);
+  for (int t = 0; t < nt; ++t) offsets[t] = 3 * static_cast<int64_t>(t + 1);
+  std::vector<uint8_t> types(nt, 5);  // VTK_TRIANGLE
+  VtuBuilder b(format);
+  std::ostringstream xml;
+  xml << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\""
+      << (format == VtuFormat::kBinaryZlib ? " compressor=\"vtkZLibDataCompressor\"" : "") << ">\n"
+      << "  <UnstructuredGrid>\n";
+  if (std::isfinite(time)) {
+    xml << "    <FieldData>\n";
+    b.Array(xml, "Float64", "TimeValue", 1, std::vector<double>{time}, "      ");
+    xml << "    </FieldData>\n";
+  }
+  xml << "    <Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nt << "\">\n      <Points>\n";
+  b.Array(xml, "Float64", "Points", 3, xyz, "        ");
+  xml << "      </Points>\n      <Cells>\n";
+  b.Array(xml, "Int32", "connectivity", 1, conn, "        ");
+  b.Array(xml, "Int64", "offsets", 1, offsets, "        ");
+  b.Array(xml, "UInt8", "types", 1, types, "        ");
+  xml << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n";
+  if (format == VtuFormat::kAppendedRaw) xml << "  <AppendedData encoding=\"raw\">\n   _";
+  else xml << "</VTKFile>\n";
+  const std::string head = xml.str();
+  WriteAtomically(path, [&](std::ostream& out) {
+    out << head;
+    if (format == VtuFormat::kAppendedRaw) {
+      b.WriteAppended(out);
+      out << "\n  </AppendedData>\n</VTKFile>\n";
+    }
+  });
+}
+
 VtuSeriesWriter::VtuSeriesWriter(std::string dir, std::string basename, VtuFormat format)
     : dir_(std::move(dir)), basename_(std::move(basename)), format_(format) {
   std::error_code ec;
@@ -269,14 +320,25 @@ std::string VtuSeriesWriter::pvd_path() const {
 
 std::string VtuSeriesWriter::Write(double time, const Mesh& mesh, const Eigen::MatrixXd& displacement,
                                    const std::vector<Field>& point_fields,
-                                   const std::vector<Field>& cell_fields) {
+                                   const std::vector<Field>& cell_fields,
+                                   const std::vector<TriSurface>& surfaces) {
   if (!std::isfinite(time)) throw std::invalid_argument(pvd_path() + ": output time is not finite");
   char num[32];
   std::snprintf(num, sizeof(num), "_%06zu.vtu", entries_.size());
   const std::string name = basename_ + num;
   const std::string path = (std::filesystem::path(dir_) / name).string();
   WriteVtu(path, mesh, displacement, point_fields, cell_fields, format_, time);
+  std::vector<std::string> parts;
+  for (size_t k = 0; k < surfaces.size(); ++k) {
+    std::string label = surfaces[k].name.empty() ? "surface" + std::to_string(k + 1) : surfaces[k].name;
+    for (char& c : label)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+    const std::string file = basename_ + "_" + label + num;
+    WriteSurfaceVtu((std::filesystem::path(dir_) / file).string(), surfaces[k], format_, time);
+    parts.push_back(file);
+  }
   entries_.emplace_back(time, name);
+  surface_files_.push_back(std::move(parts));
   WritePvd();
   return path;
 }
@@ -286,9 +348,13 @@ void VtuSeriesWriter::WritePvd() const {
   x << "<?xml version=\"1.0\"?>\n"
     << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
     << "  <Collection>\n";
-  for (const auto& [t, file] : entries_) {
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    const auto& [t, file] = entries_[i];
     x << "    <DataSet timestep=\"" << FormatDouble(t) << "\" group=\"\" part=\"0\" file=\"" << XmlEscape(file)
       << "\"/>\n";
+    for (size_t k = 0; k < surface_files_[i].size(); ++k)
+      x << "    <DataSet timestep=\"" << FormatDouble(t) << "\" group=\"\" part=\"" << k + 1 << "\" file=\""
+        << XmlEscape(surface_files_[i][k]) << "\"/>\n";
   }
   x << "  </Collection>\n</VTKFile>\n";
   const std::string text = x.str();

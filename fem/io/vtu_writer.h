@@ -27,6 +27,7 @@
 
 #include "fem/io/field.h"
 #include "fem/mesh.h"
+#include "fem/tri_surface.h"
 
 namespace cosim::fem::io {
 
@@ -39,6 +40,11 @@ void WriteVtu(const std::string& path, const Mesh& mesh, const Eigen::MatrixXd& 
               const std::vector<Field>& point_fields, const std::vector<Field>& cell_fields,
               VtuFormat format = VtuFormat::kAppendedRaw, double time = std::nan(""));
 
+// A triangle surface (e.g. a bone at its current pose) as a .vtu of
+// VTK_TRIANGLE cells (points [mm]); time as in WriteVtu.
+void WriteSurfaceVtu(const std::string& path, const TriSurface& surface,
+                     VtuFormat format = VtuFormat::kAppendedRaw, double time = std::nan(""));
+
 // One .vtu per output time, "<dir>/<basename>_<000000>.vtu", plus
 // "<dir>/<basename>.pvd" listing them; the .pvd is rewritten (atomically)
 // after every time, so an interrupted run still leaves a valid collection.
@@ -46,9 +52,14 @@ class VtuSeriesWriter {
  public:
   VtuSeriesWriter(std::string dir, std::string basename, VtuFormat format = VtuFormat::kAppendedRaw);
 
-  // time [s]; returns the path of the .vtu written.
+  // time [s]; returns the path of the .vtu written. `surfaces` (e.g. the
+  // bones at their current pose) are written beside it as
+  // "<basename>_<surface name>_<000000>.vtu" and listed in the same .pvd as
+  // parts 1, 2, ... (ParaView shows them as blocks of one dataset); give the
+  // same surfaces, in the same order, at every time.
   std::string Write(double time, const Mesh& mesh, const Eigen::MatrixXd& displacement,
-                    const std::vector<Field>& point_fields, const std::vector<Field>& cell_fields);
+                    const std::vector<Field>& point_fields, const std::vector<Field>& cell_fields,
+                    const std::vector<TriSurface>& surfaces = {});
 
   std::string pvd_path() const;
   const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
@@ -60,6 +71,7 @@ class VtuSeriesWriter {
   std::string basename_;
   VtuFormat format_;
   std::vector<std::pair<double, std::string>> entries_;  // time, file name relative to dir
+  std::vector<std::vector<std::string>> surface_files_;   // per entry: surface file names
 };
 
 }  // namespace cosim::fem::io
