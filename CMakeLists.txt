@@ -148,7 +148,7 @@ cosim_add_module(experiments experiments DEPS cosim_fem cosim_fem_io cosim_emg t
 cosim_add_module(coupling coupling DEPS
   SUNDIALS::cvode_static SUNDIALS::nvecserial_static SUNDIALS::sunlinsoldense_static
   SUNDIALS::sunmatrixdense_static
-  cosim_fem cosim_fem_io cosim_multibody cosim_emg cosim_experiments)
+  cosim_fem cosim_fem_io cosim_multibody cosim_emg)
 
 # The model builder (cosim model build). TetGen (AGPL-3.0, Debian libtet1.5-dev) is
 # linked here only, never into cosim::fem.
@@ -161,7 +161,7 @@ target_include_directories(cosim_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(cosim ${cli_srcs})
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
-target_link_libraries(cosim PRIVATE cosim_coupling cosim_meshing)
+target_link_libraries(cosim PRIVATE cosim_coupling cosim_experiments cosim_meshing)
 if(COSIM_HAVE_PETSC)
   target_link_libraries(cosim PRIVATE cosim_fem_petsc)
 endif()
@@ -174,7 +174,7 @@ if(COSIM_BUILD_TESTS)
   if(xtests)
     add_executable(integration_tests ${xtests})
     target_compile_options(integration_tests PRIVATE ${COSIM_WARNINGS})
-    target_link_libraries(integration_tests PRIVATE cosim_coupling cosim_meshing GTest::gtest GTest::gtest_main)
+    target_link_libraries(integration_tests PRIVATE cosim_coupling cosim_experiments cosim_meshing GTest::gtest GTest::gtest_main)
     target_compile_definitions(integration_tests PRIVATE
       COSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       COSIM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
@@ -210,7 +210,7 @@ if(COSIM_BUILD_BENCH)
     get_filename_component(bn ${b} NAME_WE)
     add_executable(${bn} ${b} ${CMAKE_CURRENT_SOURCE_DIR}/cli/solver_flags.cc)
     target_include_directories(${bn} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${bn} PRIVATE cosim_coupling BLAS::BLAS)
+    target_link_libraries(${bn} PRIVATE cosim_coupling cosim_experiments BLAS::BLAS)
     if(benchmark_FOUND)
       target_link_libraries(${bn} PRIVATE benchmark::benchmark)
     endif()
