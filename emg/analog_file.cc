@@ -2,7 +2,10 @@
 // C3D reader.
 #include <cctype>
 
+#include <fstream>
+
 #include "emg/analog_io.h"
+#include "emg/smartwheel.h"
 #include "mocap/c3d.h"
 
 namespace cosim::emg {
@@ -21,7 +24,17 @@ mocap::AnalogData ReadAnalogFile(const std::string& path) {
     if (a.NumChannels() == 0) throw mocap::MocapError(path + ": the C3D file has no analog channels");
     return a;
   }
-  if (ext == "csv" || ext == "txt") return ReadAnalogCsv(path);
+  if (ext == "csv" || ext == "txt") {
+    // A SmartWheel's own export has no header row: recognise it by its rows.
+    std::ifstream f(path, std::ios::binary);
+    std::string head(4096, '\0');
+    if (f) {
+      f.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<size_t>(f.gcount()));
+      if (LooksLikeSmartWheel(head)) return ReadSmartWheelCsv(path);
+    }
+    return ReadAnalogCsv(path);
+  }
   if (ext == "sto" || ext == "mot") {
     const mocap::Table t = mocap::ReadSto(path);
     std::vector<std::vector<double>> cols(static_cast<size_t>(t.NumColumns()));

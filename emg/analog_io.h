@@ -8,6 +8,8 @@
 //    from the header row); blank lines and lines starting with '#' are ignored; surrounding
 //    quotes and blanks are stripped from labels.
 //  - .sto / .mot: an OpenSim storage table (mocap::ReadSto); columns are channels.
+//  - .csv whose first row is a SmartWheel sample (no header, ';', >= 24 numbers): the
+//    instrumented wheel's own export (emg/smartwheel.h), channels Fx..Mz at 240 Hz.
 // The time column must be uniformly sampled (every step within 1 % of the mean step): EMG
 // filters need a constant sampling rate. Errors name the file, line and offending value.
 //
