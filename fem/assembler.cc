@@ -170,6 +170,7 @@ ElementInput Assembler::MakeInput(int e, const Eigen::VectorXd& u, double activa
   in.material = &model_.materials[model_.region_material[mesh.element_region[e]]];
   in.fibers = ElementFibers(e);
   in.activation = activation;
+  in.vertex_check = model_.tet10_vertex_check;
   return in;
 }
 

@@ -56,6 +56,25 @@ Eigen::Matrix<double, 6, 3> BMatrix(const Mat3& F, const Eigen::RowVector3d& G) 
 
 }  // namespace
 
+double MinVertexJacobianRatio(const ElementInput& in) {
+  if (in.type != ElementType::kTet10) return 1.0;
+  static const Eigen::Vector3d kCorners[4] = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+                                              Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)};
+  const int n = NodesPerElement(in.type);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dN;
+  double r = 1e300;
+  for (const Eigen::Vector3d& xi : kCorners) {
+    ShapeFunctions(in.type, xi, nullptr, &dN);
+    Mat3 Jx = Mat3::Zero(), JX = Mat3::Zero();  // d x / d xi, d X / d xi
+    for (int a = 0; a < n; ++a) {
+      Jx += (in.X[a] + in.u[a]) * dN.row(a);
+      JX += in.X[a] * dN.row(a);
+    }
+    r = std::min(r, Jx.determinant() / std::abs(JX.determinant()));
+  }
+  return r;
+}
+
 void ComputeElement(const ElementInput& in, bool want_tangent, ElementOutput* out) {
   const int n = NodesPerElement(in.type);
   const int nd = 3 * n;
@@ -85,21 +104,10 @@ void ComputeElement(const ElementInput& in, bool want_tangent, ElementOutput* ou
   }
   // A quadratic element can fold between its quadrature points: also require
   // a positive current mapping at the four corners.
-  if (in.type == ElementType::kTet10) {
-    static const Eigen::Vector3d kCorners[4] = {
-        Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
-        Eigen::Vector3d(0, 0, 1)};
-    Eigen::Matrix<double, Eigen::Dynamic, 3> dN;
-    for (const Eigen::Vector3d& xi : kCorners) {
-      ShapeFunctions(in.type, xi, nullptr, &dN);
-      Mat3 Jx = Mat3::Zero();  // d x / d xi
-      for (int a = 0; a < n; ++a) Jx += (in.X[a] + in.u[a]) * dN.row(a);
-      if (!(Jx.determinant() > 0)) {
-        out->status = ElementStatus::kInverted;
-        out->min_J = std::min(out->min_J, 0.0);
-        return;
-      }
-    }
+  if (in.type == ElementType::kTet10 && in.vertex_check && !(MinVertexJacobianRatio(in) > 0)) {
+    out->status = ElementStatus::kInverted;
+    out->min_J = std::min(out->min_J, 0.0);
+    return;
   }
   const double theta = v / V;
   out->dilatation = theta;

@@ -39,6 +39,7 @@ struct ElementInput {
   const Material* material = nullptr;
   const Eigen::Vector3d* fibers = nullptr;  // one unit reference fiber per quadrature point, or null
   double activation = 0.0;                  // [0, 1]
+  bool vertex_check = true;                 // Tet10: also J > 0 at the vertices (Model::tet10_vertex_check)
 };
 
 enum class ElementStatus {
@@ -47,6 +48,10 @@ enum class ElementStatus {
   kInverted,           // J = det F <= 0 at a quadrature point, or Theta <= 0
   kNotFinite,          // NaN/Inf in the stress
 };
+
+// Tet10: the smallest det(dx/dxi) / |det(dX/dxi)| over the four vertices
+// (<= 0: folded at a vertex); Tet4: 1.
+double MinVertexJacobianRatio(const ElementInput& in);
 
 struct ElementOutput {
   ElementStatus status = ElementStatus::kOk;

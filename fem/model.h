@@ -92,6 +92,11 @@ struct Model {
   std::vector<SurfaceLoad> surface_loads;
   std::vector<RigidAttachment> rigid;
   std::vector<RegionActivation> activations;
+  // Tet10 inversion test: true (default) also requires det(dx/dxi) > 0 at the
+  // four vertices, which catches an element folded between its quadrature
+  // points; false tests the quadrature points only (as FEBio and LS-DYNA do),
+  // for curved coarse meshes whose vertex Jacobians are small to begin with.
+  bool tet10_vertex_check = true;
 
   double Curve(int index, double t) const { return index < 0 ? 1.0 : curves.at(index)(t); }
   // Throws std::invalid_argument naming the field if anything refers to a

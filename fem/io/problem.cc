@@ -83,8 +83,14 @@ class CosimParser {
     const XMLElement* el = root->FirstChildElement("element");
     std::string formulation = "tet10";
     if (el) {
-      x_.CheckAttributes(el, {"formulation"});
+      x_.CheckAttributes(el, {"formulation", "inversion_check"});
       formulation = Lower(x_.Str(el, "formulation"));
+      if (x_.Has(el, "inversion_check")) {
+        const std::string c = Lower(x_.Str(el, "inversion_check"));
+        if (c == "vertices") m.tet10_vertex_check = true;
+        else if (c == "quadrature") m.tet10_vertex_check = false;
+        else x_.Fail(el, "attribute 'inversion_check': '" + c + "' is not one of vertices, quadrature");
+      }
     }
     if (formulation == "tet10" || formulation == "tet10_mixed") {
       if (m.mesh.element_type == ElementType::kTet4) m.mesh = UpgradeToTet10(m.mesh);
