@@ -17,6 +17,7 @@ int ScaleCommand(const Args&);  // cli/cmd_scale.cc
 int ExperimentCommand(const Args&);  // cli/cmd_experiment.cc
 int MaterialCommand(const Args&);    // cli/cmd_material.cc
 int ModelCommand(const Args&);       // cli/cmd_model.cc
+int TrialCommand(const Args&);       // cli/cmd_trial.cc
 }  // namespace cosim::cli
 
 namespace {
@@ -31,6 +32,7 @@ const Command kCommands[] = {
     {"experiment", "simple-muscle experiments: force-length, transverse, calibrate", cosim::cli::ExperimentCommand},
     {"material", "material checks: strong ellipticity along standard paths", cosim::cli::MaterialCommand},
     {"model", "build an FE model from segmented surfaces and a skeleton", cosim::cli::ModelCommand},
+    {"trial", "co-simulation of a trial: skeleton + EMG drive the FE muscles", cosim::cli::TrialCommand},
     {"version", "print the version", [](const cosim::cli::Args&) {
        std::printf("cosim 0.1.0\n");
        return 0;

@@ -1,0 +1,97 @@
+// `cosim trial run FILE --out DIR [...]`: one co-simulation trial (skeleton,
+// EMG and FE muscles) from its trial file (coupling/TRIAL_FORMAT.md).
+// Exit 0 when the trial completed, 1 on bad input or a failed step (the
+// outputs of the converged steps are kept), 2 on a usage error.
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/numbers.h"
+#include "coupling/trial_run.h"
+
+namespace cosim::cli {
+
+namespace {
+void Usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: cosim trial run FILE --out DIR [--passive] [--isometric A] [--max-steps N]\n"
+               "                          [--threads N] [--quiet]\n"
+               "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
+               "  --out DIR      output folder: <name>.pvd/.vtu (fields and bones), muscles.csv,\n"
+               "                 fiber_stretch.csv, lines_of_action.csv, bone_motions.csv,\n"
+               "                 excitation.sto, summary.txt\n"
+               "  --passive      activation held at 0 (the passive twin of the run)\n"
+               "  --isometric A  at the cycle's first pose, every muscle ramped to activation A\n"
+               "                 in [0, 1] and held (the study's activation sweep)\n"
+               "  --max-steps N  stop after N steps of the cycle\n"
+               "  --threads N    OpenMP threads for assembly\n"
+               "  --quiet        no progress lines\n");
+}
+}  // namespace
+
+int TrialCommand(const Args& args) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    Usage(args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] != "run") {
+    std::fprintf(stderr, "cosim trial: unknown sub-command '%s'\n", args[0].c_str());
+    Usage(stderr);
+    return 2;
+  }
+  std::string file;
+  coupling::TrialRunOptions o;
+  try {
+    for (size_t i = 1; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&]() -> const std::string& {
+        if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+        return args[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        Usage(stdout);
+        return 0;
+      } else if (a == "--out") {
+        o.out_dir = value();
+      } else if (a == "--passive") {
+        o.passive = true;
+      } else if (a == "--isometric") {
+        const double v = ParseFiniteNumber(a, value());
+        if (v < 0 || v > 1) throw std::invalid_argument("--isometric: activation must be in [0, 1]");
+        o.isometric_activation = v;
+      } else if (a == "--max-steps") {
+        o.max_steps = static_cast<int>(ParseFiniteNumber(a, value()));
+      } else if (a == "--threads") {
+        o.threads = static_cast<int>(ParseFiniteNumber(a, value()));
+      } else if (a == "--quiet") {
+        o.quiet = true;
+      } else if (!a.empty() && a[0] != '-' && file.empty()) {
+        file = a;
+      } else {
+        throw std::invalid_argument("unexpected argument '" + a + "'");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cosim trial: %s\n", e.what());
+    return 2;
+  }
+  if (file.empty() || o.out_dir.empty()) {
+    Usage(stderr);
+    return 2;
+  }
+  try {
+    const coupling::TrialSpec spec = coupling::ReadTrialFile(file);
+    const coupling::TrialRunResult r = coupling::RunTrial(spec, o, std::cout);
+    if (!r.completed && o.max_steps < 0) {
+      std::fprintf(stderr, "cosim trial: the trial stopped: %s\n", r.reason.c_str());
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cosim trial: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace cosim::cli

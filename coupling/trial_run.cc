@@ -1,0 +1,800 @@
+#include "coupling/trial_run.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "coupling/activation_excitation.h"
+#include "coupling/co_simulation.h"
+#include "coupling/muscle_lines.h"
+#include "emg/analog_io.h"
+#include "emg/cycles.h"
+#include "emg/synthetic.h"
+#include "fem/element.h"
+#include "fem/frames.h"
+#include "fem/io/problem.h"
+#include "fem/io/problem_run.h"
+#include "fem/io/problem_xml.h"
+#include "fem/step_controller.h"
+#include "multibody/ik.h"
+#include "multibody/scale.h"
+#include "multibody/skeleton.h"
+#include "multibody/system.h"
+#include "multibody/trial.h"
+
+namespace cosim::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string Fmt(double v, int digits = 10) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v == 0 ? 0.0 : v);
+  return b;
+}
+
+
+// ------------------------------------------------------------- skeleton
+
+struct PreparedSkeleton {
+  std::shared_ptr<multibody::SkeletonSystem> system;
+  std::unique_ptr<multibody::Skeleton> skeleton;
+  multibody::IkResult ik;
+  mocap::MarkerTrajectories trial;
+  Eigen::VectorXd q_ref;
+  // The unscaled model: the anatomy the FE model was registered to. The FE bones
+  // move with its forward kinematics at the subject's joint coordinates, so the
+  // joint centres stay where the FE bones articulate (the scaled model's joint
+  // centres are the subject's, not the FE anatomy's).
+  std::shared_ptr<multibody::SkeletonSystem> fe_system;
+  std::map<std::string, Eigen::Isometry3d> X_GB_ref;  // on the unscaled skeleton at q_ref
+  std::vector<std::string> notes;
+};
+
+// q_ref from the registered bone poses: IK on three virtual markers per bone
+// (its origin and 50 mm along x and y) on the unscaled model.
+Eigen::VectorXd CoordinatesOfPoses(multibody::Model model, const std::map<std::string, Eigen::Isometry3d>& poses,
+                                   std::vector<std::string>* notes) {
+  mocap::MarkerTrajectories t;
+  t.rate_hz = 1;
+  t.time_s = {0.0};
+  t.positions.assign(1, {});
+  const Eigen::Vector3d pts[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0, 0.05, 0)};
+  for (const auto& [body, X] : poses) {
+    if (model.BodyIndex(body) < 0)
+      throw std::runtime_error("registration: body '" + body + "' is not in the skeleton model");
+    for (int k = 0; k < 3; ++k) {
+      const std::string name = "__ref_" + body + "_" + std::to_string(k);
+      model.markers.push_back(multibody::Marker{name, body, pts[k], true});
+      t.names.push_back(name);
+      t.positions[0].push_back(X * pts[k]);
+    }
+  }
+  multibody::SkeletonSystem sys(model);
+  multibody::IkOptions o;
+  o.default_weight = 0;
+  for (const std::string& n : t.names) o.marker_weights[n] = 1.0;
+  o.accuracy = 1e-9;
+  const multibody::IkResult r = multibody::SolveIk(sys, t, o);
+  notes->push_back("q_ref from the registered bone poses (3 virtual markers per bone): RMS " +
+                   Fmt(1e3 * r.rms_error[0], 3) + " mm, max " + Fmt(1e3 * r.max_error[0], 3) + " mm");
+  return r.q.row(0).transpose();
+}
+
+PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg, double t0, double t1) {
+  const SkeletonSpec& s = spec.skeleton;
+  PreparedSkeleton p;
+  multibody::Model model = multibody::ReadModel(s.model, false);
+  multibody::Model unscaled = model;
+  p.trial = multibody::LoadMarkerTrial(s.markers);
+  if (!s.rotate.isIdentity()) multibody::RotateTrial(p.trial, s.rotate);
+  for (std::string& n : p.trial.names) {
+    const auto it = s.rename.find(n);
+    if (it != s.rename.end()) n = it->second;
+  }
+  if (s.strip_prefixes) {
+    const int k = multibody::StripLabelPrefixes(p.trial, model);
+    if (k) p.notes.push_back(std::to_string(k) + " marker labels stripped of their prefix");
+  }
+  multibody::IkOptions ik;
+  ik.marker_weights = s.weights;
+  ik.restrict_clamped_to_range = false;
+  if (s.scale) {
+    multibody::ScaleOptions so;
+    so.measurements = s.measurements;
+    so.start_time = s.scale_start;
+    so.end_time = s.scale_end;
+    so.ik = ik;
+    const multibody::ScaleResult sr = multibody::ScaleModel(model, p.trial, so);
+    model = sr.model;
+    for (const multibody::MeasurementResult& m : sr.measurements)
+      p.notes.push_back("scale '" + m.name + "': factor " + Fmt(m.factor, 4));
+  }
+  for (const ClusterSpec& c : s.clusters) {
+    multibody::Model locked = model;
+    for (const std::string& n : c.lock) {
+      multibody::Coordinate* q = locked.FindCoordinate(n);
+      if (!q) throw std::runtime_error(spec.source + ": cluster lock: no coordinate '" + n + "' in the model");
+      q->locked = true;
+    }
+    const int b = model.BodyIndex(c.body);
+    if (b < 0) throw std::runtime_error(spec.source + ": cluster on body '" + c.body + "': no such body");
+    multibody::SkeletonSystem sys(locked);
+    multibody::IkOptions o = ik;
+    o.start_time = c.time - 0.5 / p.trial.rate_hz;
+    o.end_time = c.time + 0.5 / p.trial.rate_hz;
+    for (const std::string& m : c.markers) o.marker_weights[m] = 0.0;  // not yet on the model
+    const multibody::IkResult r = multibody::SolveIk(sys, p.trial, o);
+    const Eigen::Isometry3d X_GB = sys.BodyPoses(r.q.row(0).transpose())[b];
+    const int f = static_cast<int>(std::lround((r.time[0] - p.trial.time_s[0]) * p.trial.rate_hz));
+    for (const std::string& m : c.markers) {
+      const int i = p.trial.MarkerIndex(m);
+      if (i < 0) throw std::runtime_error(spec.source + ": cluster marker '" + m + "' is not in the trial");
+      const Eigen::Vector3d pg = p.trial.positions[f][i];
+      if (!pg.allFinite())
+        throw std::runtime_error(spec.source + ": cluster marker '" + m + "' is missing at t = " + Fmt(r.time[0]) + " s");
+      const int mi = model.MarkerIndex(m);
+      multibody::Marker mk{m, c.body, X_GB.inverse() * pg, false};
+      if (mi >= 0) model.markers[mi] = mk;
+      else model.markers.push_back(mk);
+    }
+    p.notes.push_back("cluster " + fem::io::Trim(std::accumulate(c.markers.begin(), c.markers.end(), std::string(),
+                                                                 [](std::string a, const std::string& b2) {
+                                                                   return a + " " + b2;
+                                                                 })) +
+                      " placed on '" + c.body + "' at t = " + Fmt(r.time[0], 4) + " s (IK RMS " +
+                      Fmt(1e3 * r.rms_error[0], 3) + " mm on the other markers)");
+  }
+  // q_ref on the unscaled model (where the bones were registered).
+  bool have_q = !reg.q_ref.empty();
+  p.system = std::make_shared<multibody::SkeletonSystem>(model);
+  p.fe_system = std::make_shared<multibody::SkeletonSystem>(unscaled);
+  if (have_q) {
+    p.q_ref = p.system->DefaultCoordinates();
+    for (const auto& [n, v] : reg.q_ref) {
+      const int i = p.system->CoordinateIndex(n);
+      if (i < 0) throw std::runtime_error(spec.frames + ": q_ref names '" + n + "', not a model coordinate");
+      p.q_ref(i) = v;
+    }
+  } else {
+    p.q_ref = CoordinatesOfPoses(unscaled, reg.X_GB_ref, &p.notes);
+  }
+  const std::vector<Eigen::Isometry3d> ref_poses = p.fe_system->BodyPoses(p.q_ref);
+  for (const BoneSpec& b : spec.bones) {
+    const int i = model.BodyIndex(b.body);
+    if (i < 0) throw std::runtime_error(spec.source + ": bone '" + b.name + "': body '" + b.body + "' is not in the skeleton");
+    p.X_GB_ref[b.name] = ref_poses[i];
+  }
+  // IK over the window (the model's own locks plus the trial's).
+  multibody::Model locked = model;
+  for (const std::string& n : s.lock) {
+    multibody::Coordinate* q = locked.FindCoordinate(n);
+    if (!q) throw std::runtime_error(spec.source + ": lock: no coordinate '" + n + "' in the model");
+    q->locked = true;
+    q->default_value = p.q_ref(p.system->CoordinateIndex(n));  // held where the FE model is
+  }
+  auto ik_sys = std::make_shared<multibody::SkeletonSystem>(locked);
+  ik.start_time = t0;
+  ik.end_time = t1;
+  ik.marker_lowpass_hz = s.lowpass_hz;
+  p.ik = multibody::SolveIk(*ik_sys, p.trial, ik);
+  double rms = 0, worst = 0;
+  for (size_t f = 0; f < p.ik.rms_error.size(); ++f) {
+    rms += p.ik.rms_error[f] * p.ik.rms_error[f];
+    worst = std::max(worst, p.ik.max_error[f]);
+  }
+  rms = std::sqrt(rms / std::max<size_t>(p.ik.rms_error.size(), 1));
+  p.notes.push_back("IK " + std::to_string(p.ik.time.size()) + " frames, " + std::to_string(p.ik.markers.size()) +
+                    " markers: RMS " + Fmt(1e3 * rms, 3) + " mm, worst " + Fmt(1e3 * worst, 3) + " mm");
+  p.system = ik_sys;
+  p.skeleton = std::make_unique<multibody::Skeleton>(multibody::Skeleton::FromIk(p.system, p.ik));
+  return p;
+}
+
+// ---------------------------------------------------------------- cycle
+
+struct CycleChoice {
+  double start = 0, end = 0, push_end = std::nan("");
+  std::vector<double> onsets;  // every cycle start found (push onsets)
+  std::string how;
+};
+
+// Cycles between successive maxima of a marker coordinate (smoothed over
+// 5 frames; maxima at least 0.2 s apart and above the coordinate's median).
+CycleChoice MarkerCycles(const mocap::MarkerTrajectories& t, const CycleSpec& c, const std::string& source) {
+  const int m = t.MarkerIndex(c.marker);
+  if (m < 0) throw std::runtime_error(source + ": cycle marker '" + c.marker + "' is not in the trial");
+  const int n = t.NumFrames();
+  std::vector<double> y(n, std::nan(""));
+  for (int f = 0; f < n; ++f) y[f] = t.positions[f][m](c.axis);
+  std::vector<double> ys(n, std::nan(""));
+  for (int f = 2; f + 2 < n; ++f) {
+    double s = 0;
+    int k = 0;
+    for (int d = -2; d <= 2; ++d)
+      if (std::isfinite(y[f + d])) {
+        s += y[f + d];
+        ++k;
+      }
+    if (k >= 3) ys[f] = s / k;
+  }
+  std::vector<double> finite;
+  for (double v : ys)
+    if (std::isfinite(v)) finite.push_back(v);
+  if (finite.size() < 10) throw std::runtime_error(source + ": cycle marker '" + c.marker + "' is rarely observed");
+  std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+  const double median = finite[finite.size() / 2];
+  CycleChoice r;
+  std::vector<int> minima;
+  const int gap = std::max(1, static_cast<int>(0.2 * t.rate_hz));
+  for (int f = 1; f + 1 < n; ++f) {
+    if (!std::isfinite(ys[f]) || !std::isfinite(ys[f - 1]) || !std::isfinite(ys[f + 1])) continue;
+    if (ys[f] > median && ys[f] >= ys[f - 1] && ys[f] > ys[f + 1]) {
+      if (!r.onsets.empty() && t.time_s[f] - r.onsets.back() < gap / t.rate_hz) continue;
+      r.onsets.push_back(t.time_s[f]);
+    }
+  }
+  if (static_cast<int>(r.onsets.size()) < c.index + 2)
+    throw std::runtime_error(source + ": " + std::to_string(r.onsets.size()) + " maxima of " + c.marker +
+                             " found, cycle index " + std::to_string(c.index) + " needs " +
+                             std::to_string(c.index + 2));
+  r.start = r.onsets[c.index];
+  r.end = r.onsets[c.index + 1];
+  // Push end: the lowest point in between.
+  double lo = 1e300;
+  for (int f = 0; f < n; ++f)
+    if (t.time_s[f] > r.start && t.time_s[f] < r.end && std::isfinite(ys[f]) && ys[f] < lo) {
+      lo = ys[f];
+      r.push_end = t.time_s[f];
+    }
+  std::ostringstream os;
+  os << r.onsets.size() - 1 << " cycles between maxima of " << c.marker << " " << "xyz"[c.axis]
+     << "; cycle " << c.index << ": " << Fmt(r.start, 5) << "-" << Fmt(r.end, 5) << " s, push (down to the lowest point) "
+     << Fmt(100 * (r.push_end - r.start) / (r.end - r.start), 3) << " %";
+  r.how = os.str();
+  return r;
+}
+
+emg::CycleDetection WheelCycles(const WheelSpec& w) {
+  const mocap::AnalogData a = emg::ReadAnalogFile(w.file);
+  const int i = a.ChannelIndex(w.torque);
+  if (i < 0)
+    throw std::runtime_error(w.file + ": torque channel '" + w.torque + "' not found (" + emg::JoinNames(a.names) + ")");
+  std::vector<double> t(a.samples[i].size());
+  for (size_t k = 0; k < t.size(); ++k) t[k] = a.start_time_s + k / a.rate_hz;
+  emg::CycleOptions o;
+  o.on_threshold_nm = w.threshold;
+  return emg::DetectCycles(t, a.samples[i], o);
+}
+
+// ---------------------------------------------------------------- outputs
+
+struct Writers {
+  std::ofstream muscles, fibres, lines, bones;
+  void Open(const std::string& dir, bool append) {
+    const auto mode = append ? std::ios::app : std::ios::trunc;
+    muscles.open(dir + "/muscles.csv", mode);
+    fibres.open(dir + "/fiber_stretch.csv", mode);
+    lines.open(dir + "/lines_of_action.csv", mode);
+    bones.open(dir + "/bone_motions.csv", mode);
+    if (!muscles || !fibres || !lines || !bones) throw std::runtime_error(dir + ": cannot create the CSV outputs");
+    if (append) return;
+    muscles << "# per muscle and step: activation [-], MTU length [mm] and stretch [-] (centroid line), force "
+               "the MTU exerts on the humerus at its insertion [N] and its moment about the glenohumeral "
+               "centre [N mm] (FE frame)\n"
+            << "time,muscle,activation,mtu_length,mtu_stretch,Fx,Fy,Fz,Mx,My,Mz\n";
+    fibres << "# per region and step: fibre stretch over the region's elements\n"
+           << "time,region,min,p5,p50,p95,max\n";
+    lines << "# per muscle, bundle (-1: the whole MTU) and step: the line of action, origin centroid first [mm]\n"
+          << "time,muscle,bundle,point,x,y,z\n";
+    bones << "# per bone and step: the motion from q_ref in the FE frame (rotation row-major, translation [mm])\n"
+          << "time,bone,r00,r01,r02,r10,r11,r12,r20,r21,r22,tx,ty,tz\n";
+  }
+  void Flush() {
+    muscles.flush();
+    fibres.flush();
+    lines.flush();
+    bones.flush();
+    if (!muscles || !fibres || !lines || !bones) throw std::runtime_error("writing the CSV outputs failed (disk full?)");
+  }
+};
+
+}  // namespace
+
+// ------------------------------------------------------------ registration
+
+Registration ReadRegistration(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot open the registration frames");
+  Registration r;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  bool haveR = false, haveT = false;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(f, line)) {
+    ++lineno;
+    const size_t b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos || line[b] == '#') continue;
+    std::istringstream in(line);
+    std::string key;
+    in >> key;
+    auto numbers = [&](int n) {
+      std::vector<double> v(n);
+      for (double& x : v)
+        if (!(in >> x) || !std::isfinite(x))
+          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": '" + key + "' needs " +
+                                   std::to_string(n) + " finite numbers");
+      return v;
+    };
+    if (key == "R") {
+      const auto v = numbers(9);
+      R << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+      haveR = true;
+    } else if (key == "t") {
+      const auto v = numbers(3);
+      t = Eigen::Vector3d(v[0], v[1], v[2]);
+      haveT = true;
+    } else if (key == "q_ref") {
+      std::string kv;
+      while (in >> kv) {
+        const size_t e = kv.find('=');
+        if (e == std::string::npos)
+          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": q_ref entry '" + kv + "' is not NAME=VALUE");
+        r.q_ref[kv.substr(0, e)] = std::stod(kv.substr(e + 1));
+      }
+    } else {
+      const auto v = numbers(12);
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+      X.translation() = Eigen::Vector3d(v[9], v[10], v[11]);
+      if ((X.linear().transpose() * X.linear() - Eigen::Matrix3d::Identity()).norm() > 1e-4)
+        throw std::runtime_error(path + ":" + std::to_string(lineno) + ": the pose of '" + key + "' is not a rotation");
+      r.X_GB_ref[key] = X;
+    }
+  }
+  if (!haveR || !haveT) throw std::runtime_error(path + ": needs the lines 'R ...' and 't ...' (X_GF)");
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6)
+    throw std::runtime_error(path + ": R is not a rotation");
+  r.X_GF.linear() = R;
+  r.X_GF.translation() = t;
+  return r;
+}
+
+// ------------------------------------------------------------------ run
+
+TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::ostream& log) {
+  const double wall0 = Now();
+  TrialRunResult res;
+  if (opt.out_dir.empty()) throw std::runtime_error("trial: no output folder");
+  fs::create_directories(opt.out_dir);
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  auto say = [&](const std::string& s) {
+    if (!opt.quiet) {
+      log << s << "\n";
+      log.flush();
+    }
+  };
+
+  // 1. FE model and registration.
+  fem::io::Problem problem = fem::io::ReadProblem(spec.problem);
+  problem.output.fields = spec.output.fields;
+  problem.output.every = spec.output.every;
+  problem.output.vtu = true;
+  if (!spec.inversion_check.empty()) problem.model.tet10_vertex_check = spec.inversion_check == "vertices";
+  const Registration reg = ReadRegistration(spec.frames);
+  const fem::Model& model = problem.model;
+  const fem::Mesh& mesh = model.mesh;
+  say(spec.problem + ": " + std::to_string(mesh.NumElements()) + " elements, " + std::to_string(mesh.NumNodes()) +
+      " nodes (" + std::to_string(3 * mesh.NumNodes()) + " dofs)");
+
+  // 2-3. Skeleton over the trial; the cycle.
+  double t0 = Now();
+  const mocap::MarkerTrajectories raw = multibody::LoadMarkerTrial(spec.skeleton.markers);
+  CycleChoice cyc;
+  std::optional<emg::CycleDetection> wheel;
+  if (spec.wheel) {
+    wheel = WheelCycles(*spec.wheel);
+    std::ostringstream os;
+    os << spec.wheel->file << ": " << wheel->cycles.size() << " wheel cycles (torque " << spec.wheel->torque << " > "
+       << spec.wheel->threshold << " N m)";
+    if (!wheel->cycles.empty()) {
+      double pf = 0, dur = 0;
+      for (const auto& c : wheel->cycles) {
+        pf += c.PushFraction();
+        dur += c.Duration();
+      }
+      os << ", mean cycle " << Fmt(dur / wheel->cycles.size(), 3) << " s, push " << Fmt(100 * pf / wheel->cycles.size(), 3)
+         << " % of the cycle";
+    }
+    say(os.str());
+  }
+  if (spec.cycle.source == CycleSpec::Source::kTimes) {
+    cyc.start = spec.cycle.start;
+    cyc.end = spec.cycle.end;
+    cyc.onsets = {cyc.start, cyc.end};
+    cyc.how = "cycle " + Fmt(cyc.start, 5) + "-" + Fmt(cyc.end, 5) + " s (given)";
+  } else if (spec.cycle.source == CycleSpec::Source::kMarker) {
+    mocap::MarkerTrajectories rotated = raw;
+    if (!spec.skeleton.rotate.isIdentity()) multibody::RotateTrial(rotated, spec.skeleton.rotate);
+    cyc = MarkerCycles(rotated, spec.cycle, spec.source);
+  } else {
+    if (!wheel) throw std::runtime_error(spec.source + ": cycle source wheel needs a <wheel>");
+    if (static_cast<int>(wheel->cycles.size()) <= spec.cycle.index)
+      throw std::runtime_error(spec.source + ": wheel cycle " + std::to_string(spec.cycle.index) + " does not exist");
+    const emg::Cycle& c = wheel->cycles[spec.cycle.index];
+    cyc.start = c.Start();
+    cyc.end = c.End();
+    cyc.push_end = c.push.end_s;
+    for (const auto& w : wheel->cycles) cyc.onsets.push_back(w.Start());
+    cyc.how = "wheel cycle " + std::to_string(spec.cycle.index);
+  }
+  say(cyc.how);
+  res.cycle_start = cyc.start;
+  res.cycle_end = cyc.end;
+  res.push_end = cyc.push_end;
+  const double margin = 0.05;
+  PreparedSkeleton sk = PrepareSkeleton(spec, reg, cyc.start - margin, cyc.end + margin);
+  for (const std::string& n : sk.notes) say("skeleton: " + n);
+  res.skeleton_s += Now() - t0;
+
+  // 4. EMG -> excitations.
+  t0 = Now();
+  std::string emg_file = spec.emg.file;
+  std::vector<std::string> mvc_files = spec.emg.mvc;
+  if (spec.emg.synthesize == "mulroy1996") {
+    const std::string dir = opt.out_dir + "/emg";
+    fs::create_directories(dir);
+    const auto patterns = emg::Mulroy1996Patterns();
+    std::vector<double> onsets = cyc.onsets;
+    if (onsets.size() < 2) onsets = {cyc.start, cyc.end};
+    const double ts = std::min(raw.time_s.front(), onsets.front()), te = std::max(raw.time_s.back(), onsets.back());
+    std::vector<std::string> notes = {"SYNTHETIC EMG (not measured): excitation patterns after Mulroy et al. 1996 "
+                                      "(Arch Phys Med Rehabil 77:187), cosim emg/synthetic.h",
+                                      "cycle starts (push onsets) [s]:"};
+    for (double o : onsets) notes.back() += " " + Fmt(o, 6);
+    for (const auto& p : patterns) notes.push_back(p.channel + ": " + p.source);
+    emg_file = dir + "/synthetic_emg.csv";
+    emg::WriteAnalogCsv(emg_file, emg::SynthesizeEmg(patterns, onsets, ts, te), notes);
+    const std::string mvc = dir + "/synthetic_mvc.csv";
+    emg::WriteAnalogCsv(mvc, emg::SynthesizeMvc(patterns), {"SYNTHETIC MVC trial: 1 s ramp, 3 s plateau at 100 % MVC"});
+    mvc_files = {mvc};
+    say("EMG: synthetic (Mulroy et al. 1996) written to " + emg_file + " and " + mvc);
+  }
+  const mocap::AnalogData emg_raw = emg::ReadAnalogFile(emg_file);
+  std::vector<mocap::AnalogData> mvc;
+  for (const std::string& f : mvc_files) mvc.push_back(emg::ReadAnalogFile(f));
+  std::vector<emg::ChannelSpec> channels;
+  for (const MuscleSpec& m : spec.emg.muscles) channels.push_back({m.name, m.channels, m.type});
+  emg::ProcessOptions po;
+  po.normalisation = spec.emg.normalisation;
+  const emg::EnvelopeSet env = emg::ProcessEmg(emg_raw, emg_file, channels, mvc, mvc_files, po);
+  std::vector<std::string> muscle_names;
+  for (const MuscleSpec& m : spec.emg.muscles) muscle_names.push_back(m.name);
+  std::vector<Excitation> u = ExcitationsFromEnvelopes(env, muscle_names, true);
+  emg::WriteEnvelopesSto(opt.out_dir + "/excitation.sto", env,
+                         spec.emg.normalisation == emg::Normalisation::kTrialPeak
+                             ? "normalised by the trial's own peak (no MVC trial)"
+                             : "normalised to MVC");
+  res.emg_s += Now() - t0;
+  say("EMG: " + std::to_string(env.names.size()) + " excitations (" + emg::JoinNames(env.names) + ")");
+
+  // 5. FE session, channels, sources, loop.
+  fem::io::RunOptions ro;
+  ro.out_dir = opt.out_dir;
+  ro.basename = spec.name;
+  ro.threads = opt.threads;
+  ro.quiet = true;
+  fem::SolverOptions so = spec.solver;
+  fem::io::FeSession fe(problem, ro, &so);
+  std::vector<BoneChannel> bones;
+  for (const BoneSpec& b : spec.bones) {
+    BoneChannel ch{b.name, {}, {}};
+    for (const std::string& pat : b.attachments) {
+      bool any = false;
+      for (size_t i = 0; i < model.rigid.size(); ++i)
+        if (GlobMatch(pat, model.rigid[i].name)) {
+          ch.attachments.push_back(static_cast<int>(i));
+          any = true;
+        }
+      if (!any) throw std::runtime_error(spec.source + ": bone '" + b.name + "': no attachment matches '" + pat + "'");
+    }
+    for (const std::string& s : b.surfaces) {
+      const int i = fe.RigidSurfaceIndex(s);
+      if (i < 0) throw std::runtime_error(spec.source + ": bone '" + b.name + "': no rigid surface '" + s + "'");
+      if (fe.contact()) ch.surfaces.push_back(i);
+    }
+    bones.push_back(ch);
+  }
+  std::vector<MuscleChannel> muscles;
+  std::vector<MuscleLines> lines;
+  std::vector<MuscleActivation> acts;
+  for (size_t m = 0; m < spec.emg.muscles.size(); ++m) {
+    const MuscleSpec& ms = spec.emg.muscles[m];
+    MuscleChannel ch{ms.name, {}};
+    for (const std::string& pat : ms.regions) {
+      bool any = false;
+      for (size_t r = 0; r < mesh.region_names.size(); ++r)
+        if (GlobMatch(pat, mesh.region_names[r])) {
+          ch.regions.push_back(static_cast<int>(r));
+          any = true;
+        }
+      if (!any) throw std::runtime_error(spec.source + ": muscle '" + ms.name + "': no region matches '" + pat + "'");
+    }
+    muscles.push_back(ch);
+    // The MTU: the elements connected (through shared nodes) to its belly, so that a
+    // region shared by two muscles (the supraspinatus/infraspinatus fusion zone) gives
+    // each MTU only its own part.
+    const std::vector<int> mtu_elements = MtuElements(mesh, ms.name);
+    auto set = [&](const std::string& n) {
+      const auto it = mesh.node_sets.find(n);
+      if (it == mesh.node_sets.end()) throw std::runtime_error(spec.problem + ": no node set '" + n + "'");
+      return it->second;
+    };
+    lines.push_back(MakeMuscleLines(mesh, ms.name, mtu_elements, set(ms.name + "_origin"), set(ms.name + "_insertion"),
+                                    spec.output.sections, spec.output.bundles));
+    MuscleActivation a = spec.emg.activation;
+    a.name = ms.name;
+    acts.push_back(a);
+  }
+  // Times: positioning (bones from q_ref to the first pose, pseudo-time), then the cycle.
+  const double t_cycle = cyc.start;
+  const double t_pos = t_cycle - spec.cycle.positioning;
+  std::vector<Excitation> u_held(u.size());
+  for (size_t m = 0; m < u.size(); ++m) {
+    const Excitation f = u[m];
+    u_held[m] = [f, t_cycle](double t) { return f(std::max(t, t_cycle)); };
+    // Start at the steady state of the excitation at the cycle start.
+    const double u0 = std::clamp(f(t_cycle), 0.0, 1.0);
+    if (std::holds_alternative<ThelenActivation>(acts[m].model))
+      acts[m].initial_state = std::max(u0, std::get<ThelenActivation>(acts[m].model).a_min);
+    else
+      acts[m].initial_state = u0;
+  }
+  std::vector<Excitation> u_used = u_held;
+  // Bone poses with the reference body (thorax) put back where it is at q_ref:
+  // X_GB~(t) = X_GT(q_ref) X_GT(t)^-1 X_GB(t).
+  const multibody::Model& skm = sk.fe_system->model();
+  int thorax = -1;
+  if (!spec.reference_body.empty()) {
+    thorax = skm.BodyIndex(spec.reference_body);
+    if (thorax < 0) throw std::runtime_error(spec.source + ": <bones relative_to>: no body '" + spec.reference_body + "'");
+  }
+  std::vector<int> bone_body(spec.bones.size());
+  for (size_t b = 0; b < spec.bones.size(); ++b) {
+    bone_body[b] = skm.BodyIndex(spec.bones[b].body);
+    if (bone_body[b] < 0) throw std::runtime_error(spec.source + ": bone '" + spec.bones[b].name + "': no body '" + spec.bones[b].body + "'");
+  }
+  const std::vector<Eigen::Isometry3d> poses_ref = sk.fe_system->BodyPoses(sk.q_ref);
+  // FE motions for skeleton coordinates q: forward kinematics, then the bones
+  // relative to the reference body put back where that body is at q_ref,
+  // X_GB~ = X_GT(q_ref) X_GT(q)^-1 X_GB(q).
+  auto motion_of = [&](const Eigen::VectorXd& q) {
+    const std::vector<Eigen::Isometry3d> X = sk.fe_system->BodyPoses(q);
+    const Eigen::Isometry3d T =
+        thorax < 0 ? Eigen::Isometry3d::Identity() : Eigen::Isometry3d(poses_ref[thorax] * X[thorax].inverse());
+    std::vector<Eigen::Isometry3d> m(bones.size());
+    for (size_t b = 0; b < bones.size(); ++b)
+      m[b] = fem::ModelFrameMotion(T * X[bone_body[b]], sk.X_GB_ref.at(spec.bones[b].name), reg.X_GF);
+    return m;
+  };
+  auto motion_at = [&](double t) { return motion_of(sk.skeleton->CoordinatesAt(t)); };
+  // Positioning: the joint coordinates go linearly from q_ref to the cycle's first
+  // frame, so every intermediate pose is one the skeleton can take (interpolating
+  // each bone's pose on its own would move the bones relative to one another).
+  const Eigen::VectorXd q_first = sk.skeleton->CoordinatesAt(t_cycle);
+  const std::vector<Eigen::Isometry3d> first = motion_at(t_cycle);
+  for (size_t b = 0; b < first.size(); ++b) {
+    const Eigen::AngleAxisd aa(first[b].linear());
+    std::string gh;
+    if (spec.gh_centre.allFinite())
+      gh = ", moves the glenohumeral centre by " + Fmt((first[b] * spec.gh_centre - spec.gh_centre).norm(), 4) + " mm";
+    say("bone '" + spec.bones[b].name + "' at the cycle start: rotation " + Fmt(aa.angle() * 180 / M_PI, 3) +
+        " deg from q_ref" + gh);
+  }
+  const bool isometric = opt.isometric_activation.has_value();
+  FunctionPoses poses(static_cast<int>(bones.size()), [&](double t) {
+    if (isometric || t < t_cycle) {
+      const double s = std::clamp((t - t_pos) / spec.cycle.positioning, 0.0, 1.0);
+      return motion_of(sk.q_ref + s * (q_first - sk.q_ref));
+    }
+    return motion_at(t);
+  });
+  std::unique_ptr<CvodeActivation> cvode;
+  std::unique_ptr<SuppliedActivation> supplied;
+  ActivationSource* act_src = nullptr;
+  if (isometric) {
+    supplied = std::make_unique<SuppliedActivation>(static_cast<int>(muscles.size()), t_pos);
+    act_src = supplied.get();
+  } else if (!opt.passive) {
+    cvode = std::make_unique<CvodeActivation>(ActivationIntegrator(acts, u_used, t_pos));
+    act_src = cvode.get();
+  }
+  CoSimOptions co;
+  co.dt_min = so.step.dt_min;
+  fem::State initial = fem::State::Zero(model);
+  initial.time = t_pos;
+  CoSimulation loop(&fe.solver(), fe.contact(), bones, muscles, &poses, act_src, initial, co);
+
+  // 6. Outputs of a converged state.
+  Writers w;
+  w.Open(opt.out_dir, false);
+  int gh_bone = -1;
+  for (size_t b = 0; b < spec.bones.size(); ++b)
+    if (spec.bones[b].name == spec.gh_bone) gh_bone = static_cast<int>(b);
+  const int ne = mesh.NumElements();
+  auto bone_surfaces = [&]() {
+    const std::vector<Eigen::Isometry3d>& mot = loop.motions();
+    std::vector<fem::TriSurface> surfaces;
+    for (size_t b = 0; b < bones.size(); ++b)
+      for (const std::string& name : spec.bones[b].surfaces) {
+        const int i = fe.RigidSurfaceIndex(name);
+        fem::TriSurface ts = fem::Transformed(problem.rigid_surfaces[i], mot[b]);
+        ts.name = name;
+        surfaces.push_back(std::move(ts));
+      }
+    return surfaces;
+  };
+  int last_folded = 0;
+  auto write = [&](const fem::State& s, int step, bool fields) {
+    const double tw = Now();
+    const std::vector<Eigen::Isometry3d>& mot = loop.motions();
+    fe.Write(s, step, fields, bone_surfaces());
+    const double t = s.time;
+    const std::vector<double>& a = loop.activation();
+    const Eigen::Vector3d gh = gh_bone >= 0 && spec.gh_centre.allFinite() ? Eigen::Vector3d(mot[gh_bone] * spec.gh_centre)
+                                                                          : Eigen::Vector3d::Zero();
+    for (size_t m = 0; m < muscles.size(); ++m) {
+      const std::vector<Eigen::Vector3d> line = LineOfAction(mesh, lines[m], -1, s.u);
+      const double L = PolylineLength(line);
+      fem::Reaction r;
+      if (fe.solver().internal_force().size())
+        r = fe.solver().ReactionOn(spec.emg.muscles[m].name + "_insertion", s, gh);
+      // The MTU pulls the humerus with the opposite of the constraint force on it.
+      w.muscles << Fmt(t) << "," << muscles[m].name << "," << Fmt(a.at(m)) << "," << Fmt(L) << ","
+                << Fmt(L / lines[m].reference_length) << "," << Fmt(-r.force(0)) << "," << Fmt(-r.force(1)) << ","
+                << Fmt(-r.force(2)) << "," << Fmt(-r.moment(0)) << "," << Fmt(-r.moment(1)) << ","
+                << Fmt(-r.moment(2)) << "\n";
+      for (int bd = -1; bd < lines[m].bundles; ++bd) {
+        const std::vector<Eigen::Vector3d> l = bd < 0 ? line : LineOfAction(mesh, lines[m], bd, s.u);
+        for (size_t k = 0; k < l.size(); ++k)
+          w.lines << Fmt(t) << "," << muscles[m].name << "," << bd << "," << k << "," << Fmt(l[k](0)) << ","
+                  << Fmt(l[k](1)) << "," << Fmt(l[k](2)) << "\n";
+      }
+    }
+    // Fibre stretch per region.
+    std::vector<double> stretch(ne);
+    const std::vector<double> ea = fe.solver().AppliedElementActivation(s);
+    int folded = 0;
+#pragma omp parallel for schedule(static) reduction(+ : folded)
+    for (int e = 0; e < ne; ++e) {
+      Eigen::Vector3d X[fem::kMaxElementNodes], ue[fem::kMaxElementNodes];
+      const fem::ElementInput in = fe.solver().assembler().MakeInput(e, s.u, ea[e], X, ue);
+      stretch[e] = fem::ComputeElementFields(in).fiber_stretch;
+      if (!(fem::MinVertexJacobianRatio(in) > 0)) ++folded;
+    }
+    res.max_vertex_folded = std::max(res.max_vertex_folded, folded);
+    last_folded = folded;
+    for (size_t r = 0; r < mesh.region_names.size(); ++r) {
+      std::vector<double> v;
+      for (int e = 0; e < ne; ++e)
+        if (mesh.element_region[e] == static_cast<int>(r)) v.push_back(stretch[e]);
+      const Percentiles p = ComputePercentiles(v);
+      w.fibres << Fmt(t) << "," << mesh.region_names[r] << "," << Fmt(p.min) << "," << Fmt(p.p5) << "," << Fmt(p.p50)
+               << "," << Fmt(p.p95) << "," << Fmt(p.max) << "\n";
+    }
+    for (size_t b = 0; b < bones.size(); ++b) {
+      const Eigen::Matrix3d& R = mot[b].linear();
+      w.bones << Fmt(t) << "," << bones[b].name;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) w.bones << "," << Fmt(R(i, j));
+      for (int i = 0; i < 3; ++i) w.bones << "," << Fmt(mot[b].translation()(i));
+      w.bones << "\n";
+    }
+    w.Flush();
+    res.output_s += Now() - tw;
+  };
+
+  // 7. The steps: positioning, then the cycle (or the isometric ramp and hold).
+  const int n_pos = std::max(1, static_cast<int>(std::ceil(spec.cycle.positioning / spec.dt - 1e-9)));
+  std::vector<double> times;
+  for (int k = 1; k <= n_pos; ++k) times.push_back(t_pos + spec.cycle.positioning * k / n_pos);
+  const double t_end = isometric ? t_cycle + 2 * spec.cycle.positioning : cyc.end;
+  const int n_cyc = std::max(1, static_cast<int>(std::ceil((t_end - t_cycle) / spec.dt - 1e-9)));
+  for (int k = 1; k <= n_cyc; ++k) times.push_back(t_cycle + (t_end - t_cycle) * k / n_cyc);
+  res.simulated_s = t_end - t_cycle;
+  say(std::string(isometric ? "isometric activation " + Fmt(*opt.isometric_activation, 3) + " at the cycle's first pose"
+                            : (opt.passive ? "passive run (activation 0)" : "active run")) +
+      ": " + std::to_string(n_pos) + " positioning steps, then " + std::to_string(n_cyc) + " steps of " +
+      Fmt((t_end - t_cycle) / n_cyc, 4) + " s (" + Fmt(t_cycle, 5) + "-" + Fmt(t_end, 5) + " s)");
+  const double run0 = Now();
+  int step = 0;
+  for (size_t i = 0; i < times.size(); ++i) {
+    const double t = times[i];
+    if (supplied) {
+      const double a = *opt.isometric_activation;
+      const double s = std::clamp((t - t_cycle) / spec.cycle.positioning, 0.0, 1.0);  // ramp after positioning
+      supplied->Set(t, std::vector<double>(muscles.size(), a * s));
+    }
+    const CoStepReport r = loop.Advance(t);
+    res.poses_s += r.poses_seconds;
+    res.activation_s += r.activation_seconds;
+    res.assemble_s += r.assemble_seconds;
+    res.factor_s += r.factor_seconds;
+    res.solve_s += r.solve_seconds;
+    res.fe_s += r.fe_seconds;
+    res.iterations += r.iterations;
+    res.factorizations += r.factorizations;
+    res.failed_attempts += r.failed_attempts;
+    if (!r.converged) {
+      res.reason = "at t = " + Fmt(loop.state().time, 6) + " s: " + r.reason;
+      say("FAILED " + res.reason);
+      // The last converged state, for a look at what failed (fields only).
+      fe.Write(loop.state(), step + 1, true, bone_surfaces());
+      say("the last converged state (t = " + Fmt(loop.state().time, 6) + " s) is the last output of " + opt.out_dir + "/" + spec.name + ".pvd");
+      break;
+    }
+    const bool in_cycle = t > t_cycle - 1e-12;
+    if (!in_cycle) continue;
+    const bool at_start = std::abs(t - t_cycle) < 1e-12;
+    if (at_start) {
+      write(loop.state(), 0, true);
+      continue;
+    }
+    ++step;
+    const bool last = i + 1 == times.size();
+    write(loop.state(), step, last || step % spec.output.every == 0);
+    res.steps = step;
+    if (!opt.quiet) {
+      const double done = (t - t_cycle) / (t_end - t_cycle), wall = Now() - run0;
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "step %d/%d  t = %.4f s (%.0f %%)  substeps %d, iterations %d, factorisations %d%s  elapsed %s  ETA %s\n",
+                    step, n_cyc, t, 100 * done, r.substeps, r.iterations, r.factorizations,
+                    last_folded ? (", " + std::to_string(last_folded) + " elements folded at a vertex").c_str() : "",
+                    fem::FormatDuration(wall).c_str(), fem::FormatDuration(wall * (1 - done) / std::max(done, 1e-9)).c_str());
+      log << line;
+      log.flush();
+    }
+    if (opt.max_steps >= 0 && step >= opt.max_steps) break;
+  }
+  res.completed = res.reason.empty() && (opt.max_steps < 0 || step == n_cyc);
+  res.wall_s = Now() - wall0;
+  // Summary.
+  std::ostringstream s;
+  s << spec.name << ": " << (res.completed ? "completed" : (res.reason.empty() ? "stopped" : "FAILED " + res.reason))
+    << ", " << res.steps << " steps over " << Fmt(res.simulated_s, 4) << " s simulated, " << res.failed_attempts
+    << " cut-backs, " << res.iterations << " Newton iterations, " << res.factorizations << " factorisations; "
+    << Fmt(res.wall_s, 4) << " s wall (skeleton " << Fmt(res.skeleton_s, 3) << ", EMG " << Fmt(res.emg_s, 3)
+    << ", activation " << Fmt(res.activation_s, 3) << ", poses " << Fmt(res.poses_s, 3) << ", FE " << Fmt(res.fe_s, 4)
+    << " [assembly " << Fmt(res.assemble_s, 4) << ", factorisation " << Fmt(res.factor_s, 4) << ", solves "
+    << Fmt(res.solve_s, 4) << "], outputs " << Fmt(res.output_s, 3) << ")\n";
+  s << cyc.how << "\n";
+  if (!model.tet10_vertex_check)
+    s << "inversion check at the quadrature points only: at most " << res.max_vertex_folded
+      << " Tet10 elements folded at a vertex in an output state\n";
+  for (const std::string& n : sk.notes) s << "skeleton: " << n << "\n";
+  s << "mesh: " << mesh.NumElements() << " elements, " << mesh.NumNodes() << " nodes, " << 3 * mesh.NumNodes()
+    << " dofs; solver " << fem::Name(so.newton.method) << " + " << fem::Name(so.newton.predictor) << " predictor, "
+    << fe.solver().linear().Name() << "\n";
+  log << s.str();
+  std::ofstream(opt.out_dir + "/summary.txt") << s.str();
+  return res;
+}
+
+}  // namespace cosim::coupling
