@@ -1,14 +1,23 @@
 // The surface-rebuilding steps against closed forms: a sphere's inside test,
 // signed distance, level-set surface, remeshing and volume correction, the
-// surface checks (merging split vertices, genus, open edges), and TetGen's
-// meshes and their quality measures.
+// surface checks (merging split vertices, genus, open edges), TetGen's
+// meshes and their quality measures, and curved Tet10 boundaries (volume of a
+// ball against 4/3 pi r^3 and its convergence against straight Tet10, the
+// boundary's distance from the sphere, det J at the quadrature points,
+// exactness on straight geometry).
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "fem/contact.h"
 #include "fem/mesh_gen.h"
+#include "fem/shape.h"
 #include "meshing/implicit.h"
+#include "meshing/model_geometry.h"
 #include "meshing/isosurface.h"
 #include "meshing/remesh.h"
 #include "meshing/surface_check.h"
@@ -193,6 +202,195 @@ TEST(TetMeshTest, SelfIntersectingSurfaceIsRefusedWithItsName) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("two_balls"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("self-intersecting"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CurvedTet10Test, StraightGeometryVolumesAreExactAndRatioIsOne) {
+  // A unit-edge corner tetrahedron as Tet10 with straight edges: volume 1/6,
+  // det J constant (ratio 1); its boundary as quadratic triangles through the
+  // chord midpoints encloses the same 1/6.
+  fem::Mesh t4;
+  t4.element_type = fem::ElementType::kTet4;
+  t4.nodes = {{0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {0, 0, 4}};
+  t4.connectivity = {0, 1, 2, 3};
+  t4.element_region = {0};
+  t4.region_names = {"t"};
+  const fem::Mesh t10 = fem::UpgradeToTet10(t4);
+  EXPECT_NEAR(CurvedVolume(t10, 0), 4.0, 1e-12);  // 2 * 3 * 4 / 6
+  EXPECT_NEAR(JacobianRatio(t10, 0), 1.0, 1e-12);
+  fem::TriSurface s;
+  s.vertices = t4.nodes;
+  s.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  std::vector<std::array<Eigen::Vector3d, 3>> mid(4);
+  for (int t = 0; t < 4; ++t)
+    for (int k = 0; k < 3; ++k) mid[t][k] = 0.5 * (s.vertices[s.triangles[t][k]] + s.vertices[s.triangles[t][(k + 1) % 3]]);
+  EXPECT_NEAR(QuadraticSurfaceVolume(s, mid), 4.0, 1e-12);
+  // Pushing a mid-edge node through the opposite face inverts the element.
+  fem::Mesh bad = t10;
+  bad.nodes[t10.Element(0)[4]] = Eigen::Vector3d(1.0, 2.0, 3.0);  // mid of edge 0-1 pulled far off
+  EXPECT_LT(JacobianRatio(bad, 0), 0.0);
+}
+
+TEST(CurvedTet10Test, CurvedBoundaryOfABallGivesItsVolumeAndBothVolumeFormulasAgree) {
+  // TetGen mesh of an icosphere (r = kR), Tet10; straight, its volume is that of
+  // the polyhedron (short of 4/3 pi r^3 by the chord sag); with the boundary
+  // mid-edge nodes moved onto the exact sphere the error falls by an order of
+  // magnitude, and the volume integral of det J equals the surface integral of
+  // x.n/3 over the curved boundary (two independent formulas, same geometry).
+  const fem::TriSurface ball = fem::MakeSphereSurface(kC, kR, 2);
+  TetMeshOptions o;
+  o.radius_edge = 2.0;
+  o.min_dihedral_deg = 0;
+  o.keep_surface = true;
+  fem::Mesh m = fem::UpgradeToTet10(Tetrahedralise(ball, o));
+  const double exact = 4.0 / 3.0 * M_PI * kR * kR * kR;
+  auto volume = [&] {
+    double v = 0;
+    for (int e = 0; e < m.NumElements(); ++e) v += CurvedVolume(m, e);
+    return v;
+  };
+  const double straight = volume();
+  std::vector<int> all(m.NumElements());
+  for (int e = 0; e < m.NumElements(); ++e) all[e] = e;
+  const CurveReport r = CurveBoundaryEdges(
+      &m, all, [](const Eigen::Vector3d& p) { return Eigen::Vector3d(kC + kR * (p - kC).normalized()); }, 0.1);
+  EXPECT_EQ(r.edges, r.full + r.partial + r.kept);
+  EXPECT_GT(r.full, 0.95 * r.edges);
+  const double curved = volume();
+  EXPECT_LT(std::abs(curved - exact), 0.1 * std::abs(straight - exact)) << straight << " " << curved << " " << exact;
+  for (int e = 0; e < m.NumElements(); ++e) EXPECT_GT(JacobianRatio(m, e), 0.0);
+  // The boundary's quadratic triangles: same volume.
+  fem::TriSurface s;
+  s.vertices = m.nodes;
+  std::vector<std::array<Eigen::Vector3d, 3>> mid;
+  for (const fem::Facet& f : fem::BoundaryFacets(m)) {
+    s.triangles.push_back({f.nodes[0], f.nodes[1], f.nodes[2]});
+    mid.push_back({m.nodes[f.nodes[3]], m.nodes[f.nodes[4]], m.nodes[f.nodes[5]]});
+  }
+  EXPECT_NEAR(QuadraticSurfaceVolume(s, mid), curved, 1e-9 * exact);
+}
+
+// det J at the solver's quadrature points of element e, smallest (computed here
+// from the shape functions, not with JacobianRatio).
+double MinDetJAtQuadraturePoints(const fem::Mesh& m, int e) {
+  const int n = m.NodesPerElem();
+  std::vector<double> N(n);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dN(n, 3);
+  double lo = 1e300;
+  for (const auto& q : fem::StiffnessRule(m.element_type)) {
+    fem::ShapeFunctions(m.element_type, q.xi, N.data(), &dN);
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int a = 0; a < n; ++a) J += m.nodes[m.Element(e)[a]] * dN.row(a);
+    lo = std::min(lo, J.determinant());
+  }
+  return lo;
+}
+
+// A TetGen ball (boundary: the icosphere of `level`, vertices on the sphere)
+// as Tet10, straight and with its boundary mid-edge nodes moved radially onto
+// the sphere: volume errors against 4/3 pi r^3 and the largest distance of the
+// boundary (6-node triangles, between the nodes) from the sphere.
+struct BallConvergence {
+  double h = 0;                              // mean boundary edge [mm]
+  double straight_error = 0, curved_error = 0;  // |V - 4/3 pi r^3| [mm^3]
+  double straight_off = 0, curved_off = 0;   // max | |x - c| - r | over boundary sample points [mm]
+  double mid_off = 0;                        // max | |x - c| - r | of the curved boundary mid-edge nodes [mm]
+  int bad_qp = 0;                            // curved elements with det J <= 0 at a quadrature point
+  double polyhedron_volume = 0, straight_volume = 0;
+  CurveReport report;
+};
+
+BallConvergence MeshBall(int level) {
+  const fem::TriSurface ball = fem::MakeSphereSurface(kC, kR, level);
+  TetMeshOptions o;
+  o.radius_edge = 2.0;
+  o.min_dihedral_deg = 0;
+  o.keep_surface = true;
+  fem::Mesh m = fem::UpgradeToTet10(Tetrahedralise(ball, o));
+  const double exact = 4.0 / 3.0 * M_PI * kR * kR * kR;
+  BallConvergence r;
+  double sum = 0;
+  int edges = 0;
+  for (const auto& t : ball.triangles)
+    for (int k = 0; k < 3; ++k, ++edges) sum += (ball.vertices[t[k]] - ball.vertices[t[(k + 1) % 3]]).norm();
+  r.h = sum / edges;
+  r.polyhedron_volume = fem::EnclosedVolume(ball);
+  auto volume = [&] {
+    double v = 0;
+    for (int e = 0; e < m.NumElements(); ++e) v += CurvedVolume(m, e);
+    return v;
+  };
+  // Largest distance from the sphere of the boundary's 6-node triangles at
+  // points between the nodes (centroid, the three points (1/2, 1/4, 1/4) and
+  // the edge quarter points).
+  const std::vector<std::array<double, 3>> samples = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {0.5, 0.25, 0.25}, {0.25, 0.5, 0.25},
+                                                      {0.25, 0.25, 0.5},         {0.75, 0.25, 0},    {0.25, 0.75, 0},
+                                                      {0, 0.75, 0.25},           {0, 0.25, 0.75},    {0.25, 0, 0.75},
+                                                      {0.75, 0, 0.25}};
+  auto boundary_off = [&] {
+    double worst = 0;
+    for (const fem::Facet& f : fem::BoundaryFacets(m)) {
+      const auto& n = f.nodes;  // corners 0-2, mid-edge (0,1), (1,2), (2,0)
+      for (const auto& l : samples) {
+        const Eigen::Vector3d x = m.nodes[n[0]] * l[0] * (2 * l[0] - 1) + m.nodes[n[1]] * l[1] * (2 * l[1] - 1) +
+                                  m.nodes[n[2]] * l[2] * (2 * l[2] - 1) +
+                                  4 * (m.nodes[n[3]] * l[0] * l[1] + m.nodes[n[4]] * l[1] * l[2] + m.nodes[n[5]] * l[2] * l[0]);
+        worst = std::max(worst, std::abs((x - kC).norm() - kR));
+      }
+    }
+    return worst;
+  };
+  r.straight_volume = volume();
+  r.straight_error = std::abs(r.straight_volume - exact);
+  r.straight_off = boundary_off();
+  std::vector<int> all(m.NumElements());
+  for (int e = 0; e < m.NumElements(); ++e) all[e] = e;
+  r.report = CurveBoundaryEdges(
+      &m, all, [](const Eigen::Vector3d& p) { return Eigen::Vector3d(kC + kR * (p - kC).normalized()); }, 0.1);
+  r.curved_error = std::abs(volume() - exact);
+  r.curved_off = boundary_off();
+  for (const fem::Facet& f : fem::BoundaryFacets(m))
+    for (int k = 3; k < 6; ++k) r.mid_off = std::max(r.mid_off, std::abs((m.nodes[f.nodes[k]] - kC).norm() - kR));
+  for (int e = 0; e < m.NumElements(); ++e) r.bad_qp += !(MinDetJAtQuadraturePoints(m, e) > 0);
+  return r;
+}
+
+TEST(CurvedTet10Test, BallVolumeAndSurfaceConvergeFasterThanStraightTet10) {
+  // Halving the edge (icosphere levels 2-4, h/r 0.3 to 0.08): straight Tet10 is the inscribed
+  // polyhedron, volume and distance errors O(h^2); with the boundary mid-edge
+  // nodes on the sphere the boundary is a quadratic interpolant: distance and
+  // volume errors at least O(h^3) (measured: O(h^4) on a sphere, the cubic
+  // error term of the arcs being tangential). Every mid-edge node lies on the
+  // sphere and every element keeps det J > 0 at its quadrature points. (At
+  // level 1, h/r = 0.58, some moves are held back for element validity.)
+  std::vector<BallConvergence> runs;
+  for (int level = 2; level <= 4; ++level) {
+    runs.push_back(MeshBall(level));
+    const BallConvergence& r = runs.back();
+    std::printf("ball level %d: h %.3f mm, volume error straight %.4g curved %.4g mm^3, distance straight %.4g curved "
+                "%.4g mm, mid nodes %.2g mm off; %d/%d mid nodes moved fully\n",
+                level, r.h, r.straight_error, r.curved_error, r.straight_off, r.curved_off, r.mid_off, r.report.full,
+                r.report.edges);
+    // Straight Tet10: exactly the polyhedron's volume (independent: the divergence theorem on the input).
+    EXPECT_NEAR(r.straight_volume, r.polyhedron_volume, 1e-9 * r.polyhedron_volume) << level;
+    EXPECT_EQ(r.report.full, r.report.edges) << level << ": a mid-edge node was held back";
+    EXPECT_LT(r.mid_off, 1e-9 * kR) << level;
+    EXPECT_EQ(r.bad_qp, 0) << level;
+    EXPECT_LT(r.curved_error, 0.2 * r.straight_error) << level;
+    EXPECT_LT(r.curved_off, 0.5 * r.straight_off) << level;
+  }
+  for (size_t i = 1; i < runs.size(); ++i) {
+    const double dh = std::log(runs[i - 1].h / runs[i].h);
+    const double straight_rate = std::log(runs[i - 1].straight_error / runs[i].straight_error) / dh;
+    const double curved_rate = std::log(runs[i - 1].curved_error / runs[i].curved_error) / dh;
+    const double straight_off_rate = std::log(runs[i - 1].straight_off / runs[i].straight_off) / dh;
+    const double curved_off_rate = std::log(runs[i - 1].curved_off / runs[i].curved_off) / dh;
+    std::printf("rates (level %zu -> %zu): volume straight %.2f curved %.2f; distance straight %.2f curved %.2f\n", i + 1,
+                i + 2, straight_rate, curved_rate, straight_off_rate, curved_off_rate);
+    EXPECT_NEAR(straight_rate, 2.0, 0.3);
+    EXPECT_NEAR(straight_off_rate, 2.0, 0.3);
+    EXPECT_GT(curved_rate, 3.0);
+    EXPECT_GT(curved_off_rate, 3.0);
   }
 }
 

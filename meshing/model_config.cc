@@ -86,9 +86,24 @@ ModelConfig ReadModelConfig(const std::string& path) {
   if (!std::filesystem::exists(c.skeleton)) x.Fail(sk, "attribute 'file': '" + c.skeleton + "' does not exist");
   c.ik_free = Names(x, sk, "free");
   if (const XMLElement* d = root->FirstChildElement("das3")) {
-    x.CheckAttributes(d, {"file"});
+    x.CheckAttributes(d, {"file", "superior", "posterior", "lateral"});
+    x.CheckChildren(d, {"bone"});
     c.das3 = (dir / x.Str(d, "file")).lexically_normal().string();
     if (!std::filesystem::exists(c.das3)) x.Fail(d, "attribute 'file': '" + c.das3 + "' does not exist");
+    c.das3_superior = x.Vec3(d, "superior", c.das3_superior).normalized();
+    c.das3_posterior = x.Vec3(d, "posterior", c.das3_posterior).normalized();
+    c.das3_lateral = x.Vec3(d, "lateral", c.das3_lateral).normalized();
+    for (const XMLElement* b = d->FirstChildElement("bone"); b; b = b->NextSiblingElement("bone")) {
+      x.CheckAttributes(b, {"name", "body", "file", "units", "scale"});
+      BoneConfig bc;
+      bc.name = x.Str(b, "name");
+      bc.body = x.Str(b, "body");
+      bc.surface = Surface(x, b, dir);
+      const std::string sc = fem::io::Lower(x.Str(b, "scale", "fit"));
+      if (sc != "fit" && sc != "rigid") x.Fail(b, "attribute 'scale': '" + sc + "' is not fit or rigid");
+      bc.fit_scale = sc == "fit";
+      c.das3_bones.push_back(bc);
+    }
   }
   if (const XMLElement* g = root->FirstChildElement("gaps")) {
     x.CheckAttributes(g, {"gap", "contact_distance"});
@@ -109,7 +124,7 @@ ModelConfig ReadModelConfig(const std::string& path) {
     c.bones.push_back(bc);
   }
   for (const XMLElement* m = root->FirstChildElement("muscle"); m; m = m->NextSiblingElement("muscle")) {
-    x.CheckAttributes(m, {"name", "origin", "insertion", "paths", "tendon_length", "tendon_source",
+    x.CheckAttributes(m, {"name", "origin", "insertion", "paths", "das3_paths", "tendon_length", "tendon_source",
                           "attachment_radius", "insertion_radius", "published_volume", "published_source", "optional"});
     x.CheckChildren(m, {"part"});
     MuscleConfig mc;
@@ -121,6 +136,8 @@ ModelConfig ReadModelConfig(const std::string& path) {
     if (!c.Bone(mc.insertion_bone)) x.Fail(m, "attribute 'insertion': bone '" + mc.insertion_bone + "' is not defined above");
     if (mc.origin_bones.empty()) x.Fail(m, "attribute 'origin': no bone");
     mc.wu_paths = Names(x, m, "paths");
+    mc.das3_paths = Names(x, m, "das3_paths");
+    if (!mc.das3_paths.empty() && c.das3.empty()) x.Fail(m, "attribute 'das3_paths': no <das3 file=.../> above");
     mc.tendon_length = x.Num(m, "tendon_length", 0.0);
     mc.tendon_source = x.Str(m, "tendon_source", "");
     mc.attachment_radius = x.Num(m, "attachment_radius", mc.attachment_radius);
@@ -150,7 +167,8 @@ ModelConfig ReadModelConfig(const std::string& path) {
   }
   for (const XMLElement* r = root->FirstChildElement("resolution"); r; r = r->NextSiblingElement("resolution")) {
     x.CheckAttributes(r, {"name", "voxel", "smoothing", "muscle_edge", "bone_edge", "radius_edge", "min_dihedral",
-                          "max_volume", "remesh_iterations", "thickness_fraction", "min_edge", "closing", "opening", "sliver_dihedral", "contact_edge", "gap"});
+                          "max_volume", "remesh_iterations", "thickness_fraction", "min_edge", "closing", "opening", "sliver_dihedral", "contact_edge", "gap", "curved",
+                          "tendon_fraction", "tendon_min_edge", "tendon_margin"});
     ResolutionConfig rc;
     rc.name = x.Str(r, "name");
     rc.voxel = x.Num(r, "voxel", rc.voxel);
@@ -168,6 +186,12 @@ ModelConfig ReadModelConfig(const std::string& path) {
     rc.sliver_dihedral = x.Num(r, "sliver_dihedral", rc.sliver_dihedral);
     rc.contact_edge = x.Num(r, "contact_edge", rc.contact_edge);
     rc.gap = x.Num(r, "gap", rc.gap);
+    rc.curved = x.Bool(r, "curved", rc.curved);
+    rc.tendon_fraction = x.Num(r, "tendon_fraction", rc.tendon_fraction);
+    rc.tendon_min_edge = x.Num(r, "tendon_min_edge", rc.tendon_min_edge);
+    rc.tendon_margin = x.Num(r, "tendon_margin", rc.tendon_margin);
+    if (rc.tendon_fraction < 0 || !(rc.tendon_min_edge > 0) || rc.tendon_margin < 0)
+      x.Fail(r, "needs tendon_fraction >= 0, tendon_min_edge > 0 and tendon_margin >= 0 [mm]");
     if (!(rc.voxel > 0) || !(rc.muscle_edge > 0) || !(rc.bone_edge > 0) || !(rc.radius_edge >= 1.0))
       x.Fail(r, "needs voxel, muscle_edge, bone_edge > 0 [mm] and radius_edge >= 1");
     c.resolutions.push_back(rc);

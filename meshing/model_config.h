@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct MuscleConfig {
   std::vector<std::string> origin_bones;   // bone names
   std::string insertion_bone;
   std::vector<std::string> wu_paths;       // 1D muscles of the skeleton (names)
+  std::vector<std::string> das3_paths;     // 1D muscles of the DAS3 model (names; "prefix*" matches a prefix)
   double tendon_length = 0;                // [mm] along the line of action, from the insertion
   std::string tendon_source;               // citation
   double attachment_radius = 25;           // [mm] around the 1D path's origin points
@@ -59,6 +61,16 @@ struct ResolutionConfig {
   double contact_edge = 0.0;      // muscle edge cap where it lies against a bone [mm], 0 = none
   double sliver_dihedral = 10.0;  // RemoveSlivers threshold [deg]
   double opening = 0.0;  // morphological opening radius (removes thinner flaps) [mm], 0 = none
+  // Curved Tet10: boundary mid-edge nodes on the smooth muscle surface (see
+  // meshing::CurveBoundaryEdges), and the volume kept for that curved boundary.
+  bool curved = false;
+  // Finer sizing near the insertions (the tendons): within tendon_length +
+  // tendon_margin [mm] of a 1D path's insertion end the muscle edge is at most
+  // tendon_fraction x the local thickness, but not below tendon_min_edge [mm].
+  // tendon_fraction 0 = no refinement.
+  double tendon_fraction = 0.0;
+  double tendon_min_edge = 1.0;
+  double tendon_margin = 5.0;
 };
 
 struct FusionConfig {
@@ -78,6 +90,11 @@ struct ModelConfig {
   std::vector<std::string> ik_locked;   // coordinates held at their defaults in the q_ref IK
   std::vector<std::string> ik_free;     // the others are held too unless listed here (empty = all free)
   std::string das3;                     // optional DAS3 .osim for checks (resolved, "" = none)
+  // DAS3 bones (surfaces in DAS3 body frames, usually metres) and the
+  // anatomical directions of the DAS3 body frames.
+  std::vector<BoneConfig> das3_bones;
+  Eigen::Vector3d das3_superior = Eigen::Vector3d::UnitY(), das3_posterior = Eigen::Vector3d::UnitZ(),
+                  das3_lateral = Eigen::Vector3d::UnitX();
   double gap = 0.5;                     // muscle-bone and muscle-muscle gap at q_ref [mm]
   double contact_distance = 1.5;        // attachment / contact facet detection distance [mm]
   std::vector<BoneConfig> bones;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -190,8 +191,133 @@ double LocalThickness(const std::vector<Structure>& all, int index, double gap, 
   return 2 * std::max(smin, 0.25 * h);
 }
 
-std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfig& res, std::ostream* log) {
+double FreeSurfaceWeight(const std::vector<Structure>& all, double gap, const Eigen::Vector3d& p) {
+  double d = 1e30, h = 1.0;
+  for (const Structure& o : all)
+    if (o.bone) {
+      d = std::min(d, o.field.Sample(p) - o.level);
+      h = o.field.h;
+    }
+  return std::clamp((d - gap - h) / (2 * h), 0.0, 1.0);
+}
+
+namespace {
+
+Eigen::Vector3d FieldNormal(const std::vector<Structure>& all, int index, double gap, const Eigen::Vector3d& p) {
+  const double h = all[index].field.h;
+  Eigen::Vector3d g;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    e[a] = 0.25 * h;
+    g[a] = StructureField(all, index, gap, p + e) - StructureField(all, index, gap, p - e);
+  }
+  return g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero();
+}
+
+}  // namespace
+
+Eigen::Vector3d StructureNormal(const std::vector<Structure>& all, int index, double gap, const Eigen::Vector3d& p) {
+  return FieldNormal(all, index, gap, p);
+}
+
+Eigen::Vector3d SurfaceTarget(const std::vector<Structure>& all, int index, double gap, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d q = ProjectOnto(all, index, gap, p);
+  const double d = all[index].volume_offset;
+  if (d == 0) return q;
+  return q + d * FreeSurfaceWeight(all, gap, q) * FieldNormal(all, index, gap, q);
+}
+
+double QuadraticSurfaceVolume(const fem::TriSurface& s, const std::vector<std::array<Eigen::Vector3d, 3>>& mid) {
+  // Dunavant (1985) degree-5 rule, 7 points (barycentric, weights sum to 1).
+  static const double a1 = 0.059715871789770, b1 = 0.470142064105115, a2 = 0.797426985353087,
+                      b2 = 0.101286507323456, w0 = 0.225, w1 = 0.132394152788506, w2 = 0.125939180544827;
+  static const double L[7][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {a1, b1, b1}, {b1, a1, b1}, {b1, b1, a1},
+                                 {a2, b2, b2}, {b2, a2, b2}, {b2, b2, a2}};
+  static const double W[7] = {w0, w1, w1, w1, w2, w2, w2};
+  double v = 0;
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const Eigen::Vector3d& x1 = s.vertices[s.triangles[t][0]];
+    const Eigen::Vector3d& x2 = s.vertices[s.triangles[t][1]];
+    const Eigen::Vector3d& x3 = s.vertices[s.triangles[t][2]];
+    const Eigen::Vector3d &m12 = mid[t][0], &m23 = mid[t][1], &m31 = mid[t][2];
+    for (int q = 0; q < 7; ++q) {
+      const double l1 = L[q][0], l2 = L[q][1], l3 = L[q][2];
+      const Eigen::Vector3d x = x1 * l1 * (2 * l1 - 1) + x2 * l2 * (2 * l2 - 1) + x3 * l3 * (2 * l3 - 1) +
+                                m12 * 4 * l1 * l2 + m23 * 4 * l2 * l3 + m31 * 4 * l3 * l1;
+      // d/dl2 and d/dl3 with l1 = 1 - l2 - l3.
+      const Eigen::Vector3d xa = -x1 * (4 * l1 - 1) + x2 * (4 * l2 - 1) + m12 * 4 * (l1 - l2) + m23 * 4 * l3 -
+                                 m31 * 4 * l3;
+      const Eigen::Vector3d xb = -x1 * (4 * l1 - 1) + x3 * (4 * l3 - 1) - m12 * 4 * l2 + m23 * 4 * l2 +
+                                 m31 * 4 * (l1 - l3);
+      v += W[q] * 0.5 * x.dot(xa.cross(xb)) / 3.0;
+    }
+  }
+  return v;
+}
+
+namespace {
+
+// Volume correction for a curved boundary: a uniform normal offset d of the
+// free surface (FreeSurfaceWeight) applied to the vertices and to the projected
+// edge midpoints, so that the quadratic surface through them encloses
+// target [mm^3]. Returns d [mm].
+double CorrectCurvedVolume(fem::TriSurface* s, const std::vector<Structure>& all, int index, double gap,
+                           double target) {
+  const size_t nv = s->vertices.size(), nt = s->triangles.size();
+  std::vector<Eigen::Vector3d> n(nv, Eigen::Vector3d::Zero());
+  for (const auto& t : s->triangles) {
+    const Eigen::Vector3d m = (s->vertices[t[1]] - s->vertices[t[0]]).cross(s->vertices[t[2]] - s->vertices[t[0]]);
+    for (int v : t) n[v] += m;
+  }
+  std::vector<double> w(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    if (n[v].norm() > 0) n[v].normalize();
+    w[v] = FreeSurfaceWeight(all, gap, s->vertices[v]);
+  }
+  std::map<std::pair<int, int>, std::pair<Eigen::Vector3d, Eigen::Vector3d>> edge;  // M, w n at M
+  std::vector<std::array<std::pair<int, int>, 3>> key(nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = s->triangles[t][k], b = s->triangles[t][(k + 1) % 3];
+      key[t][k] = {std::min(a, b), std::max(a, b)};
+      if (edge.count(key[t][k])) continue;
+      const Eigen::Vector3d M = ProjectOnto(all, index, gap, 0.5 * (s->vertices[a] + s->vertices[b]));
+      edge[key[t][k]] = {M, FreeSurfaceWeight(all, gap, M) * FieldNormal(all, index, gap, M)};
+    }
+  const std::vector<Eigen::Vector3d> v0 = s->vertices;
+  auto volume = [&](double d) {
+    for (size_t v = 0; v < nv; ++v) s->vertices[v] = v0[v] + d * w[v] * n[v];
+    std::vector<std::array<Eigen::Vector3d, 3>> mid(nt);
+    for (size_t t = 0; t < nt; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const auto& [M, wn] = edge.at(key[t][k]);
+        mid[t][k] = M + d * wn;
+      }
+    return QuadraticSurfaceVolume(*s, mid);
+  };
+  double area = 0;
+  for (const auto& t : s->triangles)
+    area += 0.5 * (s->vertices[t[1]] - s->vertices[t[0]]).cross(s->vertices[t[2]] - s->vertices[t[0]]).norm() *
+            (w[t[0]] + w[t[1]] + w[t[2]]) / 3.0;
+  double d0 = 0, f0 = volume(0) - target;
+  if (!(area > 0)) return 0;
+  double d1 = -f0 / area, f1 = volume(d1) - target;
+  for (int it = 0; it < 6 && std::abs(f1) > 1e-9 * target && f1 != f0; ++it) {
+    const double d2 = d1 - f1 * (d1 - d0) / (f1 - f0);
+    d0 = d1;
+    f0 = f1;
+    d1 = d2;
+    f1 = volume(d1) - target;
+  }
+  return d1;
+}
+
+}  // namespace
+
+std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfig& res, std::ostream* log,
+                                     const std::vector<RefinementZone>& zones) {
   using Clock = std::chrono::steady_clock;
+  const int num_bones = static_cast<int>(c.bones.size());
   std::vector<Structure> all;
   // 1. Read and check.
   for (const BoneConfig& b : c.bones) {
@@ -338,6 +464,10 @@ std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfi
         if (it == thickness_cache.end())
           it = thickness_cache.emplace(key, LocalThickness(all, index, c.gap, ProjectOnto(all, index, c.gap, p))).first;
         double L = std::max(res.min_edge, res.thickness_fraction * it->second);
+        if (res.tendon_fraction > 0)
+          for (const RefinementZone& z : zones)
+            if (z.muscle == index - num_bones && (p - z.centre).norm() < z.radius)
+              L = std::min(L, std::max(res.tendon_min_edge, res.tendon_fraction * it->second));
         // Against a bone, shorter edges: a chord of a surface wrapped around a
         // convex bone (radius R) sags L^2 / (8 R) towards it, which must stay
         // well inside the gap (contact_edge).
@@ -349,15 +479,12 @@ std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfi
       };
     // Remesh; where opposite sides of a thin part or a fold cross, smooth locally,
     // and if crossings remain remesh again with 15 % shorter edges (up to 4 times).
-    int repaired = 0;
+    int repaired = 0, sag_splits = 0;
     std::function<double(const Eigen::Vector3d&)> free_weight;
-    if (!s.bone)
-      free_weight = [&](const Eigen::Vector3d& p) {
-        double d = 1e30;
-        for (size_t o = 0; o < all.size(); ++o)
-          if (all[o].bone) d = std::min(d, all[o].field.Sample(p) - all[o].level);
-        return (d - c.gap - res.voxel) / (2 * res.voxel);
-      };
+    if (!s.bone) free_weight = [&](const Eigen::Vector3d& p) { return FreeSurfaceWeight(all, c.gap, p); };
+    // Curved muscles: no flat-triangle volume correction here (the curved one
+    // follows once the surface is free of self-intersections).
+    const bool curved = res.curved && !s.bone;
     const auto base_sizing = ro.sizing;
     for (int attempt = 0;; ++attempt) {
       const double shrink = std::pow(0.85, attempt);
@@ -367,21 +494,48 @@ std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfi
       s.surface.name = s.name;
       s.remeshed_volume = fem::EnclosedVolume(s.surface);
       // Volume correction on the free surface only: vertices against a bone keep their gap.
-      s.volume_offset = CorrectVolume(&s.surface, s.target_volume, 4, free_weight);
+      s.volume_offset = curved ? 0.0 : CorrectVolume(&s.surface, s.target_volume, 4, free_weight);
       if (s.bone) {
         const size_t bad = SelfIntersectingTriangles(s.surface).size();
         if (bad) s.log += s.name + ": " + std::to_string(bad) + " self-intersecting triangles left (thin bone; contact only)\n";
         break;
       }
+      if (!s.bone) {
+        // Against a sharply curved bone (the acromion's rim, the spine) even a short
+        // chord sags into the gap: split the edges whose midpoint comes closer to a
+        // bone than half the gap (a few rounds), so that no FE edge has to bend far.
+        for (int round = 0; round < 3; ++round) {
+          std::vector<int> sagging;
+          for (size_t t = 0; t < s.surface.triangles.size(); ++t)
+            for (int k = 0; k < 3; ++k) {
+              const Eigen::Vector3d m = 0.5 * (s.surface.vertices[s.surface.triangles[t][k]] +
+                                               s.surface.vertices[s.surface.triangles[t][(k + 1) % 3]]);
+              bool close = false;
+              for (const Structure& o : all)
+                if (o.bone && o.field.Sample(m) - o.level < 0.5 * c.gap) close = true;
+              if (close) {
+                sagging.push_back(static_cast<int>(t));
+                break;
+              }
+            }
+          if (sagging.empty()) break;
+          sag_splits += static_cast<int>(sagging.size());
+          RefineTriangles(&s.surface, sagging, project);
+        }
+      }
       std::vector<int> bad = SelfIntersectingTriangles(s.surface);
       for (int round = 0; round < 3 && !bad.empty(); ++round) {
         repaired += static_cast<int>(bad.size());
         SmoothAround(&s.surface, bad, 1, 3, project);
-        s.volume_offset += CorrectVolume(&s.surface, s.target_volume, 2, free_weight);
+        if (!curved) s.volume_offset += CorrectVolume(&s.surface, s.target_volume, 2, free_weight);
         bad = SelfIntersectingTriangles(s.surface);
       }
       if (std::getenv("COSIM_MESH_DEBUG"))
         *log << "    debug " << s.name << ": attempt " << attempt << " crossings " << bad.size() << std::endl;
+      if (bad.empty() && curved) {
+        s.volume_offset = CorrectCurvedVolume(&s.surface, all, index, c.gap, s.target_volume);
+        bad = SelfIntersectingTriangles(s.surface);
+      }
       if (bad.empty()) {
         if (attempt > 0) s.log += s.name + ": remeshed " + std::to_string(attempt) + " more time(s) with shorter edges (edge " + Fmt(ro.target_edge, 2) + " mm) to remove self-intersections\n";
         break;
@@ -406,8 +560,20 @@ std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfi
         }
       if (pushed) s.log += s.name + ": moved " + std::to_string(pushed) + " vertices out to the gap from a bone\n";
     }
+    if (sag_splits)
+      s.log += s.name + ": split the edges of " + std::to_string(sag_splits) +
+               " triangles whose edge midpoints sagged closer than half the gap to a bone\n";
     if (repaired) s.log += s.name + ": untangled " + std::to_string(repaired) + " self-intersecting triangles after remeshing (local smoothing)\n";
     s.final_volume = fem::EnclosedVolume(s.surface);
+    if (curved) {
+      std::vector<std::array<Eigen::Vector3d, 3>> mid(s.surface.triangles.size());
+      for (size_t t = 0; t < mid.size(); ++t)
+        for (int k = 0; k < 3; ++k)
+          mid[t][k] = SurfaceTarget(all, index, c.gap,
+                                    0.5 * (s.surface.vertices[s.surface.triangles[t][k]] +
+                                           s.surface.vertices[s.surface.triangles[t][(k + 1) % 3]]));
+      s.final_volume = QuadraticSurfaceVolume(s.surface, mid);
+    }
     const TriangleQuality q = MeasureTriangles(s.surface);
     std::ostringstream os;
     os << s.name << ": rebuilt from the level set (" << pieces_before << " piece(s), kept the largest), "
@@ -415,7 +581,8 @@ std::vector<Structure> BuildSurfaces(const ModelConfig& c, const ResolutionConfi
        << " mm; volume source " << Fmt(s.source_volume / 1000, 2) << ", target " << Fmt(s.target_volume / 1000, 2)
        << ", level set " << Fmt(s.iso_volume / 1000, 2) << ", remeshed " << Fmt(s.remeshed_volume / 1000, 2)
        << " (" << Fmt(100 * (s.remeshed_volume / s.iso_volume - 1), 2) << " % of the level set), final "
-       << Fmt(s.final_volume / 1000, 2) << " cm^3 (normal offset " << Fmt(s.volume_offset, 3) << " mm)";
+       << Fmt(s.final_volume / 1000, 2) << " cm^3" << (curved ? " with curved edges" : "") << " (normal offset "
+       << Fmt(s.volume_offset, 3) << " mm)";
     if (!s.bone)
       os << "; " << Fmt(s.overlap_volume / 1000, 2) << " cm^3 lay inside bones, given back by growing "
          << Fmt(s.level, 2) << " mm elsewhere";

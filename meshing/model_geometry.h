@@ -16,6 +16,7 @@
 // Units: mm.
 #pragma once
 
+#include <array>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -49,9 +50,39 @@ struct Structure {
 // merging, NaN). *log gets one line per repair.
 fem::TriSurface LoadSurface(const SurfaceFile& file, const std::string& name, std::string* log);
 
+// A ball in which a muscle's surface is meshed finer (its tendon, around the
+// insertion end of its 1D paths): ResolutionConfig::tendon_fraction.
+struct RefinementZone {
+  int muscle = -1;                                  // index into ModelConfig::muscles
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // FE frame [mm]
+  double radius = 0;                                // [mm]
+};
+
 // The implicit fields of every structure (bones first), interpenetration
 // resolution and the rebuilt, remeshed surfaces. Deterministic.
-std::vector<Structure> BuildSurfaces(const ModelConfig& config, const ResolutionConfig& res, std::ostream* log);
+// Curved resolutions (res.curved): the volume is kept for the quadratic
+// surface through the vertices and the projected edge midpoints (what the
+// curved Tet10 boundary interpolates), not for the flat triangles.
+std::vector<Structure> BuildSurfaces(const ModelConfig& config, const ResolutionConfig& res, std::ostream* log,
+                                     const std::vector<RefinementZone>& zones = {});
+
+// Weight in [0, 1] of the volume-correction offset at p: 0 where a muscle lies
+// against a bone at the gap (those vertices keep it), 1 from two voxels further
+// out.
+double FreeSurfaceWeight(const std::vector<Structure>& all, double gap, const Eigen::Vector3d& p);
+
+// Where a point of muscle `index`'s curved boundary goes: its projection onto
+// the level set, moved along the outward field normal by the structure's
+// volume_offset times FreeSurfaceWeight (as the vertices were).
+Eigen::Vector3d SurfaceTarget(const std::vector<Structure>& all, int index, double gap, const Eigen::Vector3d& p);
+
+// Outward unit normal of structure `index`'s field at p (central differences).
+Eigen::Vector3d StructureNormal(const std::vector<Structure>& all, int index, double gap, const Eigen::Vector3d& p);
+
+// Volume enclosed by the quadratic (6-node) triangles through the vertices of
+// s and one point per edge (mid[i][k]: edge from triangle i's corner k to
+// k+1) [mm^3]; exact (7-point degree-5 rule on each triangle).
+double QuadraticSurfaceVolume(const fem::TriSurface& s, const std::vector<std::array<Eigen::Vector3d, 3>>& mid);
 
 // The muscle field f_m at p (see above); bones: phi_b(p) - level.
 double StructureField(const std::vector<Structure>& all, int index, double gap, const Eigen::Vector3d& p);

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "fem/shape.h"
+
 #define TETLIBRARY
 #include <tetgen.h>
 
@@ -323,6 +325,170 @@ SliverReport RemoveSlivers(fem::Mesh* m, double threshold, int sweeps) {
     }
   rep.smoothed_nodes = static_cast<int>(smoothed.size());
   for (int e = 0; e < ne; ++e) rep.remaining += tet_min(e) < threshold;
+  return rep;
+}
+
+double JacobianRatio(const fem::Mesh& m, int e) {
+  static const std::vector<Eigen::Vector3d> pts = [] {
+    std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0, 0}, {0.5, 0.5, 0},
+                                      {0, 0.5, 0}, {0, 0, 0.5}, {0.5, 0, 0.5}, {0, 0.5, 0.5}, {0.25, 0.25, 0.25}};
+    for (const auto& q : fem::StiffnessRule(fem::ElementType::kTet10)) p.push_back(q.xi);
+    return p;
+  }();
+  const auto el = m.Element(e);
+  const int n = m.NodesPerElem();
+  std::vector<double> N(n);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dN(n, 3);
+  double lo = 1e300, hi = -1e300;
+  for (const auto& xi : pts) {
+    fem::ShapeFunctions(m.element_type, xi, N.data(), &dN);
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int a = 0; a < n; ++a) J += m.nodes[el[a]] * dN.row(a);
+    const double d = J.determinant();
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  if (!(hi > 0)) return -1.0;
+  return lo / hi;
+}
+
+double CurvedVolume(const fem::Mesh& m, int e) {
+  // Degree-3 rule on the unit tetrahedron (Stroud T3:3-1; weights sum to 1/6):
+  // the centroid with weight -4/5 and four points (1/2, 1/6, 1/6) with 9/20.
+  static const std::array<std::pair<Eigen::Vector3d, double>, 5> rule = {{
+      {{0.25, 0.25, 0.25}, -0.8 / 6.0},
+      {{1.0 / 6, 1.0 / 6, 1.0 / 6}, 0.45 / 6.0},
+      {{0.5, 1.0 / 6, 1.0 / 6}, 0.45 / 6.0},
+      {{1.0 / 6, 0.5, 1.0 / 6}, 0.45 / 6.0},
+      {{1.0 / 6, 1.0 / 6, 0.5}, 0.45 / 6.0},
+  }};
+  const auto el = m.Element(e);
+  const int n = m.NodesPerElem();
+  std::vector<double> N(n);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dN(n, 3);
+  double v = 0;
+  for (const auto& [xi, w] : rule) {
+    fem::ShapeFunctions(m.element_type, xi, N.data(), &dN);
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int a = 0; a < n; ++a) J += m.nodes[el[a]] * dN.row(a);
+    v += w * J.determinant();
+  }
+  return v;
+}
+
+CurveReport CurveBoundaryEdges(fem::Mesh* m, const std::vector<int>& elements,
+                               const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& target,
+                               double min_ratio) {
+  CurveReport rep;
+  if (m->element_type != fem::ElementType::kTet10)
+    throw std::invalid_argument("CurveBoundaryEdges: needs a Tet10 mesh");
+  static const int kEdge[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+  // Boundary faces of the element subset (sorted corner keys used once).
+  std::map<std::array<int, 3>, int> face_count;
+  static const int kF[4][3] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  for (int e : elements)
+    for (const auto& f : kF) {
+      std::array<int, 3> k{m->Element(e)[f[0]], m->Element(e)[f[1]], m->Element(e)[f[2]]};
+      std::sort(k.begin(), k.end());
+      ++face_count[k];
+    }
+  std::map<std::pair<int, int>, int> mid_of;  // corner pair -> mid-edge node
+  std::map<int, std::vector<int>> ball;       // mid node -> elements of the subset
+  for (int e : elements) {
+    const auto el = m->Element(e);
+    for (int k = 0; k < 6; ++k) {
+      const int a = el[kEdge[k][0]], b = el[kEdge[k][1]];
+      mid_of[{std::min(a, b), std::max(a, b)}] = el[4 + k];
+      ball[el[4 + k]].push_back(e);
+    }
+  }
+  std::set<int> boundary_mids;
+  for (const auto& [k, c] : face_count) {
+    if (c != 1) continue;
+    for (int i = 0; i < 3; ++i) {
+      const int a = k[i], b = k[(i + 1) % 3];
+      boundary_mids.insert(mid_of.at({std::min(a, b), std::max(a, b)}));
+    }
+  }
+  // Corners of each boundary mid node (for the chord midpoint).
+  std::map<int, std::pair<int, int>> ends;
+  for (const auto& [pr, mid] : mid_of)
+    if (boundary_mids.count(mid)) ends[mid] = pr;
+  auto ball_ratio = [&](int node) {
+    double worst = 1e300;
+    for (int e : ball.at(node)) worst = std::min(worst, JacobianRatio(*m, e));
+    return worst;
+  };
+  // Pass 1: each boundary mid node as far towards the surface as the elements allow.
+  std::map<int, Eigen::Vector3d> goal, chord;
+  std::map<int, double> reached;  // fraction of the move taken
+  for (int mid : boundary_mids) {
+    const auto [a, b] = ends.at(mid);
+    chord[mid] = 0.5 * (m->nodes[a] + m->nodes[b]);
+    goal[mid] = target(chord[mid]);
+    reached[mid] = 0;
+    for (double f : {1.0, 0.5, 0.25}) {
+      m->nodes[mid] = chord[mid] + f * (goal[mid] - chord[mid]);
+      if (ball_ratio(mid) >= min_ratio) {
+        reached[mid] = f;
+        break;
+      }
+    }
+    if (reached[mid] == 0) m->nodes[mid] = chord[mid];
+  }
+  // Pass 2: where a boundary node was held back, carry half of the mean
+  // displacement of the boundary mid nodes of the same element into the
+  // element's interior mid nodes (a blend of the curved face into the
+  // volume), if that keeps the elements valid; then try the held-back moves again.
+  std::set<int> held;
+  for (int mid : boundary_mids)
+    if (reached[mid] < 1.0) held.insert(mid);
+  if (!held.empty()) {
+    std::set<int> blended;
+    for (int mid : held)
+      for (int e : ball.at(mid)) {
+        const auto el = m->Element(e);
+        Eigen::Vector3d disp = Eigen::Vector3d::Zero();
+        int nb = 0;
+        for (int k = 0; k < 6; ++k)
+          if (boundary_mids.count(el[4 + k])) {
+            disp += goal[el[4 + k]] - chord[el[4 + k]];
+            ++nb;
+          }
+        if (nb == 0) continue;
+        disp /= nb;
+        for (int k = 0; k < 6; ++k) {
+          const int im = el[4 + k];
+          if (boundary_mids.count(im) || blended.count(im)) continue;
+          const Eigen::Vector3d old = m->nodes[im];
+          const double before = ball_ratio(im);
+          m->nodes[im] = old + 0.5 * disp;
+          if (ball_ratio(im) < std::min(before, min_ratio)) m->nodes[im] = old;
+          else blended.insert(im);
+        }
+      }
+    rep.blended = static_cast<int>(blended.size());
+    for (int mid : held) {
+      const Eigen::Vector3d keep = m->nodes[mid];
+      for (double f : {1.0, 0.75, 0.5, 0.25}) {
+        if (f <= reached[mid]) break;
+        m->nodes[mid] = chord[mid] + f * (goal[mid] - chord[mid]);
+        if (ball_ratio(mid) >= min_ratio) {
+          reached[mid] = f;
+          break;
+        }
+        m->nodes[mid] = keep;
+      }
+    }
+  }
+  for (int mid : boundary_mids) {
+    ++rep.edges;
+    if (reached[mid] == 1.0) ++rep.full;
+    else if (reached[mid] > 0) ++rep.partial;
+    else ++rep.kept;
+    rep.max_move = std::max(rep.max_move, (m->nodes[mid] - chord[mid]).norm());
+    rep.min_ratio = std::min(rep.min_ratio, ball_ratio(mid));
+  }
   return rep;
 }
 

@@ -12,6 +12,7 @@
 // Units: mm.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -72,5 +73,36 @@ double MinDihedralDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
                       const Eigen::Vector3d& d, double* max_dihedral_deg = nullptr);
 double RadiusEdgeRatio(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                        const Eigen::Vector3d& d);
+
+// Smallest over largest det J of a Tet10 (or Tet4) element sampled at its
+// corners, mid-edge points, centroid and stiffness quadrature points; <= 0 when
+// the element is inverted somewhere (a straight-sided element gives 1).
+double JacobianRatio(const fem::Mesh& mesh, int e);
+
+// Volume of element e with its own (curved, for Tet10) geometry: the integral
+// of det J, exact for Tet10 (det J is a cubic; a degree-3 rule) [mm^3].
+double CurvedVolume(const fem::Mesh& mesh, int e);
+
+// Curved Tet10 boundary. Straight Tet10 edges are chords of the smooth surface
+// they approximate: on a surface of radius R an edge of length L sags
+// L^2 / (8 R) inwards, which for a muscle wrapped around the humeral head cuts
+// into the bone unless the edges are short. This moves the mid-edge node of
+// every boundary edge of `elements` onto the surface (target(chord midpoint)),
+// so that the quadratic edge interpolates it (error O(L^3)). A move is taken
+// back by halves (1, 1/2, 1/4, 0) until every element around the node keeps
+// JacobianRatio >= min_ratio; where one is held back, the interior mid-edge
+// nodes of its elements take half of the mean boundary displacement (if that
+// keeps them valid) and the move is tried again. Deterministic (nodes in index
+// order).
+struct CurveReport {
+  int edges = 0;            // boundary mid-edge nodes considered
+  int full = 0, partial = 0, kept = 0;
+  int blended = 0;          // interior mid nodes moved to make room
+  double max_move = 0;      // [mm]
+  double min_ratio = 1;     // smallest JacobianRatio of the elements touched
+};
+CurveReport CurveBoundaryEdges(fem::Mesh* tet10, const std::vector<int>& elements,
+                               const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& target,
+                               double min_ratio = 0.2);
 
 }  // namespace cosim::meshing
