@@ -51,6 +51,9 @@ struct Similarity {
 };
 Similarity FitSimilarity(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
                          bool allow_scale);
+// Weighted: minimises sum w_i |X(src_i) - dst_i|^2 (w_i > 0).
+Similarity FitSimilarity(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst,
+                         bool allow_scale, const std::vector<double>& weights);
 
 // Rigid motion of an attachment set in the FE frame [mm] when the skeleton
 // moves its bone from X_GB_ref (pose at q_ref) to X_GB (pose at q), both
@@ -65,7 +68,12 @@ struct Landmark {
   std::string bone;
   Eigen::Vector3d p_F = Eigen::Vector3d::Zero();  // FE frame [mm]
   std::string rule;                               // how it was located
+  // Joint centres (SC, AC, GH, EJC) are located from articular geometry on
+  // both sides; the Wu markers (Acrom, SCAP_*, CLAV_*, EPIC*) are another
+  // subject's skin markers. Fits weigh joint centres kJointCentreWeight times more.
+  bool joint_centre = false;
 };
+constexpr double kJointCentreWeight = 10.0;
 
 // Anatomical directions of the FE frame (unit vectors).
 struct AnatomicalAxes {
@@ -74,13 +82,35 @@ struct AnatomicalAxes {
   Eigen::Vector3d lateral = -Eigen::Vector3d::UnitX();  // right side of the body
 };
 
-// The shoulder landmarks located on clavicle, scapula and humerus surfaces (FE
-// frame, mm) as the anatomical points the Wu markers and joint centres name:
-//   SC (sternoclavicular centre), CLAV_SC, CLAV_AC, AC (acromioclavicular
-//   centre), Acrom, SCAP_AA, SCAP_TS, SCAP_IA, GH (humeral head centre),
-//   EPICl, EPICm. See the rule string of each for how.
-// Throws std::runtime_error naming the landmark and bone when it cannot be found.
+// Landmark rules per bone (each works on one bone alone, e.g. a DAS3 bone in
+// its own body frame, scaled to mm; thresholds in mm). The rule string of each landmark says how it was found.
+//   clavicle: SC (joint), CLAV_SC, CLAV_AC, AC (joint; from the facing facets of
+//             clavicle and acromion when `scapula` is given, else from the
+//             clavicle's lateral facet)
+//   scapula:  AC (the given joint centre), Acrom, SCAP_AA, SCAP_TS, SCAP_IA, GH
+//             (joint: the head centre projected onto the glenoid axis)
+//   humerus:  GH (joint: humeral head sphere), EPICl, EPICm (ends of the
+//             widest distal direction), EJC (joint: their midpoint, ISB)
+std::vector<Landmark> ClavicleLandmarks(const fem::TriSurface& clavicle, const AnatomicalAxes& axes,
+                                        const fem::TriSurface* scapula);
+std::vector<Landmark> ScapulaLandmarks(const fem::TriSurface& scapula, const AnatomicalAxes& axes,
+                                       const Eigen::Vector3d& ac, const Eigen::Vector3d& head_centre,
+                                       double head_radius);
+std::vector<Landmark> HumerusLandmarks(const fem::TriSurface& humerus, const AnatomicalAxes& axes,
+                                       Sphere* head = nullptr);
+
+// The shoulder landmarks of the three bones in one frame (FE frame, mm): the
+// rules above, with the scapula's AC from the clavicle/acromion facets and its
+// GH from the humeral head. Throws std::runtime_error naming the landmark and
+// bone when it cannot be found.
 std::vector<Landmark> FindShoulderLandmarks(const fem::TriSurface& clavicle, const fem::TriSurface& scapula,
                                             const fem::TriSurface& humerus, const AnatomicalAxes& axes);
+
+// Distance from each point to a closed triangle surface (exact point-triangle
+// distance, brute force) [units of the inputs].
+std::vector<double> PointSurfaceDistances(const std::vector<Eigen::Vector3d>& points, const fem::TriSurface& surface);
+
+// Ray parity (one ray in a fixed skew direction): p inside a closed surface.
+bool InsideClosedSurface(const fem::TriSurface& surface, const Eigen::Vector3d& p);
 
 }  // namespace cosim::meshing

@@ -1,6 +1,8 @@
 // Registration building blocks against exact answers: sphere fits, the
-// similarity (Umeyama) fit, and the attachment motion X_bone(q) X_bone(q_ref)^-1
-// expressed in the FE frame (mm) through the ground <- FE map (m).
+// similarity (Umeyama) fit, weighted and with the scale rule, point-surface
+// distances and the inside test on a sphere, and the attachment motion
+// X_bone(q) X_bone(q_ref)^-1 expressed in the FE frame (mm) through the
+// ground <- FE map (m).
 #include "meshing/registration.h"
 
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "fem/contact.h"
+#include "meshing/skeleton_registration.h"
 
 namespace cosim::meshing {
 namespace {
@@ -62,6 +65,55 @@ TEST(RegistrationTest, SimilarityFitIsExactForExactData) {
   EXPECT_LT((rigid.R - X.linear()).norm(), 1e-9);  // rotation still recovered
   EXPECT_THROW(FitSimilarity({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, true),
                std::invalid_argument);
+}
+
+TEST(RegistrationTest, WeightedFitFollowsTheHeavyPointsAndTheScaleRule) {
+  const Eigen::Isometry3d X = Pose(0.5, {0.3, 1, -0.2}, {0.01, -0.02, 0.03});
+  std::vector<Eigen::Vector3d> src = {{0, 0, 0}, {0.03, 0, 0}, {0, 0.04, 0}, {0, 0, 0.05}, {0.012, 0.007, -0.003}}, dst;
+  for (const auto& p : src) dst.push_back(X * p);
+  // Exact data: any positive weights give the exact pose.
+  const Similarity S = FitSimilarity(src, dst, false, {10, 1, 3, 0.5, 2});
+  for (size_t i = 0; i < src.size(); ++i) EXPECT_LT((S.Apply(src[i]) - dst[i]).norm(), 1e-12);
+  // One point moved by 10 mm: with weight 1e-6 on it, the others still fit exactly (to 1e-6 of the move).
+  std::vector<Eigen::Vector3d> moved = dst;
+  moved[4] += Eigen::Vector3d(0.01, 0, 0);
+  const Similarity W = FitSimilarity(src, moved, false, {1, 1, 1, 1, 1e-6});
+  for (size_t i = 0; i < 4; ++i) EXPECT_LT((W.Apply(src[i]) - dst[i]).norm(), 1e-7);
+  EXPECT_THROW(FitSimilarity(src, dst, false, {1, 1, 1, 1, 0}), std::invalid_argument);
+  // Scale rule (FitBone): a 5 % scale that removes the residuals is taken; a 30 % one is not (implausible).
+  for (double scale : {1.05, 1.30}) {
+    std::vector<Eigen::Vector3d> scaled;
+    for (const auto& p : src) scaled.push_back(X * (scale * p));
+    const BoneRegistration b = FitBone("bone", "body", src, scaled, {10, 10, 1, 1, 1}, true);
+    if (scale < 1.1) {
+      EXPECT_NEAR(b.S.s, scale, 1e-12);
+      EXPECT_LT(b.rms_mm, 1e-9);
+    } else {
+      EXPECT_EQ(b.S.s, 1.0) << b.scale_decision;
+      EXPECT_NE(b.scale_decision.find("implausible"), std::string::npos) << b.scale_decision;
+      EXPECT_NEAR(b.fitted_scale, scale, 1e-12);
+    }
+  }
+}
+
+TEST(RegistrationTest, PointSurfaceDistanceAndInsideTestOnASphere) {
+  // Icosphere of radius 20 (inscribed polyhedron): a point at radius 20 + d is d
+  // (plus at most the chord sag) from it; the centre and points within 19 are inside.
+  const fem::TriSurface s = fem::MakeSphereSurface({1, 2, 3}, 20.0, 4);
+  double sag = 0;
+  for (const auto& t : s.triangles) {
+    const Eigen::Vector3d c = (s.vertices[t[0]] + s.vertices[t[1]] + s.vertices[t[2]]) / 3.0;
+    sag = std::max(sag, 20.0 - (c - Eigen::Vector3d(1, 2, 3)).norm());
+  }
+  std::vector<Eigen::Vector3d> pts;
+  for (double d : {0.0, 1.0, 5.0, -3.0}) pts.push_back(Eigen::Vector3d(1, 2, 3) + (20.0 + d) * Eigen::Vector3d(0.48, -0.6, 0.64));
+  const std::vector<double> dist = PointSurfaceDistances(pts, s);
+  const double want[] = {0.0, 1.0, 5.0, 3.0};
+  for (size_t i = 0; i < pts.size(); ++i) EXPECT_NEAR(dist[i], want[i], sag + 1e-9) << i;
+  EXPECT_TRUE(InsideClosedSurface(s, {1, 2, 3}));
+  EXPECT_TRUE(InsideClosedSurface(s, pts[3]));
+  EXPECT_FALSE(InsideClosedSurface(s, pts[1]));
+  EXPECT_FALSE(InsideClosedSurface(s, {100, 2, 3}));
 }
 
 TEST(RegistrationTest, AttachmentMotionIsTheBoneMotionInFeMillimetres) {

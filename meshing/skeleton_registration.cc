@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "multibody/ik.h"
@@ -14,6 +15,48 @@ const BoneRegistration& SkeletonRegistration::Bone(const std::string& name) cons
   throw std::out_of_range("registration: no bone '" + name + "'");
 }
 
+BoneRegistration FitBone(const std::string& bone, const std::string& body, const std::vector<Eigen::Vector3d>& src,
+                         const std::vector<Eigen::Vector3d>& dst, const std::vector<double>& w, bool allow_scale) {
+  auto rms = [&](const Similarity& S, bool weighted) {
+    double sum = 0, W = 0;
+    for (size_t i = 0; i < src.size(); ++i) {
+      const double wi = weighted ? w[i] : 1.0;
+      sum += wi * (S.Apply(src[i]) - dst[i]).squaredNorm();
+      W += wi;
+    }
+    return std::sqrt(sum / W) / kMetresPerMm;
+  };
+  BoneRegistration br;
+  br.bone = bone;
+  br.body = body;
+  const Similarity rigid = FitSimilarity(src, dst, false, w);
+  const Similarity scaled = FitSimilarity(src, dst, true, w);
+  br.rigid_rms_mm = rms(rigid, false);
+  br.scaled_rms_mm = rms(scaled, false);
+  br.fitted_scale = scaled.s;
+  const double gain = 1.0 - rms(scaled, true) / std::max(rms(rigid, true), 1e-12);
+  std::ostringstream why;
+  why.setf(std::ios::fixed);
+  why.precision(3);
+  if (!allow_scale) {
+    br.S = rigid;
+    why << "rigid (scale=\"rigid\")";
+  } else if (std::abs(scaled.s - 1.0) > kMaxScaleChange) {
+    br.S = rigid;
+    why << "rigid: the fitted scale " << scaled.s << " is implausible (more than " << 100 * kMaxScaleChange
+        << " % from 1)";
+  } else if (gain < kMinScaleGain) {
+    br.S = rigid;
+    why << "rigid: scale " << scaled.s << " lowers the weighted RMS by only " << 100 * gain << " %";
+  } else {
+    br.S = scaled;
+    why << "scaled " << scaled.s << " (weighted RMS " << 100 * gain << " % lower than rigid)";
+  }
+  br.scale_decision = why.str();
+  br.rms_mm = rms(br.S, false);
+  return br;
+}
+
 namespace {
 
 const multibody::Joint* JointToChild(const multibody::Model& m, const std::string& child) {
@@ -22,12 +65,30 @@ const multibody::Joint* JointToChild(const multibody::Model& m, const std::strin
   return nullptr;
 }
 
+}  // namespace
+
 // Landmark position in a body frame [m]: a model marker on that body, or a
 // joint centre (SC, AC, GH) from the joints between clavicle, scapula, humerus.
 bool BodyLandmark(const multibody::Model& m, const std::string& body, const std::string& name,
                   const std::map<std::string, std::string>& bone_of_body_role, Eigen::Vector3d* p) {
   // Joint centres: the child joint frame origin (X_BM) in the child, the parent offset (X_PF) in the parent.
   static const std::map<std::string, std::string> kChildRole = {{"SC", "clavicle"}, {"AC", "scapula"}, {"GH", "humerus"}};
+  if (name == "ELB") {  // the model's elbow joint centre: the joint whose parent is the humerus
+    const std::string hum = bone_of_body_role.at("humerus");
+    if (body != hum) return false;
+    for (const auto& j : m.joints)
+      if (j.parent_body == hum) {
+        *p = j.X_PF.translation();
+        return true;
+      }
+    return false;
+  }
+  if (name == "EJC") {  // ISB elbow centre: the midpoint of the epicondyle markers (their skin offsets cancel)
+    const int l = m.MarkerIndex("EPICl"), r = m.MarkerIndex("EPICm");
+    if (l < 0 || r < 0 || m.markers[l].body != body || m.markers[r].body != body) return false;
+    *p = 0.5 * (m.markers[l].location + m.markers[r].location);
+    return true;
+  }
   auto it = kChildRole.find(name);
   if (it == kChildRole.end()) {
     const int mi = m.MarkerIndex(name);
@@ -52,7 +113,6 @@ bool BodyLandmark(const multibody::Model& m, const std::string& body, const std:
   return false;
 }
 
-}  // namespace
 
 SkeletonRegistration RegisterToSkeleton(const ModelConfig& c, const std::map<std::string, fem::TriSurface>& bones) {
   SkeletonRegistration r;
@@ -70,45 +130,42 @@ SkeletonRegistration RegisterToSkeleton(const ModelConfig& c, const std::map<std
   AnatomicalAxes axes{c.superior, c.posterior, c.lateral};
   const std::vector<Landmark> lms =
       FindShoulderLandmarks(bones.at("clavicle"), bones.at("scapula"), bones.at("humerus"), axes);
-  auto lm = [&](const std::string& n) -> const Landmark& {
+  auto lm = [&](const std::string& bone, const std::string& n) -> const Landmark& {
     for (const auto& l : lms)
-      if (l.name == n) return l;
-    throw std::runtime_error("registration: landmark '" + n + "' was not found");
+      if (l.name == n && l.bone == bones.at(bone).name) return l;
+    throw std::runtime_error("registration: landmark '" + n + "' of bone '" + bone + "' was not found");
   };
   const std::map<std::string, std::vector<std::string>> per_bone = {
       {"clavicle", {"SC", "CLAV_SC", "CLAV_AC", "AC"}},
       {"scapula", {"AC", "Acrom", "SCAP_AA", "SCAP_TS", "SCAP_IA", "GH"}},
-      {"humerus", {"GH", "EPICl", "EPICm"}}};
+      {"humerus", {"GH", "EPICl", "EPICm", "EJC"}}};
   for (const BoneConfig& bc : c.bones) {
     auto pb = per_bone.find(bc.name);
     if (pb == per_bone.end()) continue;
     std::vector<Eigen::Vector3d> src, dst;
+    std::vector<double> w;
     std::vector<std::string> names;
     for (const std::string& n : pb->second) {
       Eigen::Vector3d p_B;
       if (!BodyLandmark(r.model, bc.body, n, body_of, &p_B))
         throw std::runtime_error("registration of bone '" + bc.name + "': landmark '" + n + "' is not a marker or joint "
                                  "centre of body '" + bc.body + "' in " + c.skeleton);
-      src.push_back(c.R_GF * lm(n).p_F * kMetresPerMm);
+      src.push_back(c.R_GF * lm(bc.name, n).p_F * kMetresPerMm);
       dst.push_back(p_B);
+      w.push_back(lm(bc.name, n).joint_centre ? kJointCentreWeight : 1.0);
       names.push_back(n);
     }
-    BoneRegistration br;
-    br.bone = bc.name;
-    br.body = bc.body;
-    br.S = FitSimilarity(src, dst, bc.fit_scale);
-    double sum = 0;
+    BoneRegistration br = FitBone(bc.name, bc.body, src, dst, w, bc.fit_scale);
     for (size_t i = 0; i < src.size(); ++i) {
       LandmarkResidual res;
       res.landmark = names[i];
       res.bone = bc.name;
-      res.p_F = lm(names[i]).p_F;
-      res.rule = lm(names[i]).rule;
+      res.p_F = lm(bc.name, names[i]).p_F;
+      res.rule = lm(bc.name, names[i]).rule;
+      res.joint_centre = lm(bc.name, names[i]).joint_centre;
       res.fit_mm = (br.S.Apply(src[i]) - dst[i]).norm() / kMetresPerMm;
-      sum += res.fit_mm * res.fit_mm;
       r.residuals.push_back(res);
     }
-    br.rms_mm = std::sqrt(sum / src.size());
     r.bones.push_back(br);
   }
   // q_ref: IK with the joint centres as extra markers.
@@ -141,11 +198,13 @@ SkeletonRegistration RegisterToSkeleton(const ModelConfig& c, const std::map<std
   const std::vector<Eigen::Vector3d> m0 = r.system->MarkerPositions(q0);
   const int sc_marker = ikm.MarkerIndex("lm_clavicle_SC");
   r.X_GF.linear() = c.R_GF;
-  r.X_GF.translation() = m0[sc_marker] - c.R_GF * lm("SC").p_F * kMetresPerMm;
+  r.X_GF.translation() = m0[sc_marker] - c.R_GF * lm("clavicle", "SC").p_F * kMetresPerMm;
   std::vector<Eigen::Vector3d> observed_G;
   for (const auto& p : observed_F) observed_G.push_back(r.X_GF * (p * kMetresPerMm));
   multibody::IkOptions opt;
   for (const auto& mk : r.model.markers) opt.marker_weights[mk.name] = 0.0;  // only the landmarks
+  for (size_t i = 0; i < observed_names.size(); ++i)
+    opt.marker_weights[observed_names[i]] = r.residuals[i].joint_centre ? kJointCentreWeight : 1.0;
   opt.accuracy = 1e-9;
   multibody::InverseKinematics ik(*r.system, observed_names, opt);
   r.q_ref = ik.SolveFrame(0.0, observed_G);
@@ -164,9 +223,10 @@ SkeletonRegistration RegisterToSkeleton(const ModelConfig& c, const std::map<std
   return r;
 }
 
-std::vector<Eigen::Vector3d> PathInFe(const SkeletonRegistration& reg, const ModelConfig& c, const MuscleConfig& m,
-                                      const std::string& path) {
-  std::vector<Eigen::Vector3d> pts;
+FePath WuPathInFe(const SkeletonRegistration& reg, const ModelConfig& c, const MuscleConfig& m,
+                  const std::string& path) {
+  FePath out;
+  out.name = path;
   std::vector<bool> on_origin;
   for (const auto& pp : reg.model.path_points) {
     if (pp.muscle != path) continue;
@@ -174,11 +234,20 @@ std::vector<Eigen::Vector3d> PathInFe(const SkeletonRegistration& reg, const Mod
     for (const auto& b : c.bones)
       if (b.body == pp.body) bone = &b;
     if (!bone) continue;  // a point on a body without a registered bone
-    pts.push_back(reg.Bone(bone->name).BodyToFe(pp.location, c.R_GF));
+    out.points.push_back(reg.Bone(bone->name).BodyToFe(pp.location, c.R_GF));
+    out.bones.push_back(bone->name);
     on_origin.push_back(std::find(m.origin_bones.begin(), m.origin_bones.end(), bone->name) != m.origin_bones.end());
   }
-  if (!pts.empty() && !on_origin.front() && on_origin.back()) std::reverse(pts.begin(), pts.end());
-  return pts;
+  if (!out.points.empty() && !on_origin.front() && on_origin.back()) {
+    std::reverse(out.points.begin(), out.points.end());
+    std::reverse(out.bones.begin(), out.bones.end());
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> PathInFe(const SkeletonRegistration& reg, const ModelConfig& c, const MuscleConfig& m,
+                                      const std::string& path) {
+  return WuPathInFe(reg, c, m, path).points;
 }
 
 }  // namespace cosim::meshing
