@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/LU>
 #include <cmath>
@@ -15,7 +17,9 @@
 #include "fem/fiber_field.h"
 #include "fem/shape.h"
 #include "fem/io/vtu_writer.h"
+#include "meshing/das3_registration.h"
 #include "meshing/model_geometry.h"
+#include "meshing/osim_tendons.h"
 #include "meshing/render.h"
 #include "meshing/skeleton_registration.h"
 #include "meshing/tet_mesh.h"
@@ -43,6 +47,10 @@ struct Build {
   std::vector<Structure> all;  // bones first, then muscles (config order)
   int num_bones = 0;
   SkeletonRegistration reg;
+  Das3Registration das3;
+  std::vector<std::vector<FePath>> wu_paths, das3_paths;  // per MTU, in the FE frame
+  std::map<std::string, MuscleTendon> wu_tendons, das3_tendons;
+  std::vector<AttachmentSummary> attachments;
   fem::Mesh mesh;                            // Tet10
   std::vector<std::pair<int, int>> elem_range;  // per MTU [first, last)
   std::vector<std::vector<fem::Facet>> facets;  // boundary facets per MTU
@@ -72,25 +80,64 @@ Eigen::Vector3d Centroid(const fem::Mesh& m, int e) {
   return 0.25 * (m.nodes[el[0]] + m.nodes[el[1]] + m.nodes[el[2]] + m.nodes[el[3]]);
 }
 
-// det J > 0 at the corners, the mid-edge points and the quadrature points of a Tet10.
-bool PositiveJacobian(const fem::Mesh& m, int e) {
-  static const std::vector<Eigen::Vector3d> pts = [] {
-    std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0, 0}, {0.5, 0.5, 0},
-                                      {0, 0.5, 0}, {0, 0, 0.5}, {0.5, 0, 0.5}, {0, 0.5, 0.5}, {0.25, 0.25, 0.25}};
-    for (const auto& q : fem::StiffnessRule(fem::ElementType::kTet10)) p.push_back(q.xi);
-    return p;
-  }();
-  const auto el = m.Element(e);
-  const int n = m.NodesPerElem();
-  std::vector<double> N(n);
-  Eigen::Matrix<double, Eigen::Dynamic, 3> dN(n, 3);
-  for (const auto& xi : pts) {
-    fem::ShapeFunctions(m.element_type, xi, N.data(), &dN);
-    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-    for (int a = 0; a < n; ++a) J += m.nodes[el[a]] * dN.row(a);
-    if (!(J.determinant() > 0)) return false;
+bool PositiveJacobian(const fem::Mesh& m, int e) { return JacobianRatio(m, e) > 0; }
+
+double FacetArea(const fem::Mesh& m, const fem::Facet& f);
+
+// Offsets the free boundary nodes (corners and mid-edge nodes) of one MTU's
+// Tet10 elements along the field normal by d x FreeSurfaceWeight so that the
+// curved volume becomes target [mm^3]; a node whose move would make an element
+// around it invalid (JacobianRatio < 0.1) stays. Returns d [mm].
+double CorrectFeVolume(Build& b, const std::vector<int>& elems, int si, double target) {
+  std::vector<fem::Facet> bnd;
+  {
+    fem::Mesh sub;
+    sub.element_type = b.mesh.element_type;
+    sub.nodes = b.mesh.nodes;
+    for (int e : elems)
+      for (int v : b.mesh.Element(e)) sub.connectivity.push_back(v);
+    bnd = fem::BoundaryFacets(sub);
   }
-  return true;
+  std::set<int> nodes_set;
+  for (const auto& f : bnd)
+    for (int k = 0; k < f.num_nodes; ++k) nodes_set.insert(f.nodes[k]);
+  const std::vector<int> nodes(nodes_set.begin(), nodes_set.end());
+  std::map<int, std::vector<int>> ball;
+  for (int e : elems)
+    for (int v : b.mesh.Element(e))
+      if (nodes_set.count(v)) ball[v].push_back(e);
+  std::vector<Eigen::Vector3d> dir(nodes.size());
+  double area = 0;
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const Eigen::Vector3d& p = b.mesh.nodes[nodes[i]];
+    dir[i] = FreeSurfaceWeight(b.all, b.c.gap, p) * StructureNormal(b.all, si, b.c.gap, p);
+  }
+  for (const auto& f : bnd) {
+    double w = 0;
+    for (int k = 0; k < 3; ++k) w += FreeSurfaceWeight(b.all, b.c.gap, b.mesh.nodes[f.nodes[k]]) / 3.0;
+    area += w * FacetArea(b.mesh, f);
+  }
+  auto volume = [&] {
+    double v = 0;
+    for (int e : elems) v += CurvedVolume(b.mesh, e);
+    return v;
+  };
+  double total = 0;
+  for (int it = 0; it < 3 && area > 0; ++it) {
+    const double d = (target - volume()) / area;
+    if (std::abs(d) < 1e-4) break;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const Eigen::Vector3d old = b.mesh.nodes[nodes[i]];
+      b.mesh.nodes[nodes[i]] = old + d * dir[i];
+      for (int e : ball[nodes[i]])
+        if (JacobianRatio(b.mesh, e) < 0.1) {
+          b.mesh.nodes[nodes[i]] = old;
+          break;
+        }
+    }
+    total += d;
+  }
+  return total;
 }
 
 // 5. TetGen per MTU, merged; Tet10.
@@ -101,6 +148,9 @@ void Tetrahedralise(Build& b) {
   o.radius_edge = b.res.radius_edge;
   o.min_dihedral_deg = b.res.min_dihedral;
   o.max_volume = b.res.max_volume;
+  // Curved boundaries: the surface mesh is kept as it is (no Steiner points on
+  // it), so every boundary edge is one of the remeshed surface's.
+  o.keep_surface = b.res.curved;
   for (size_t m = 0; m < b.c.muscles.size(); ++m) {
     const Structure& s = b.all[b.MuscleStructure(static_cast<int>(m))];
     const auto t0 = Clock::now();
@@ -125,6 +175,26 @@ void Tetrahedralise(Build& b) {
           Fmt(std::chrono::duration<double>(Clock::now() - t0).count()) + " s]");
   }
   b.mesh = fem::UpgradeToTet10(tet4);
+  if (b.res.curved)
+    for (size_t m = 0; m < b.c.muscles.size(); ++m) {
+      std::vector<int> elems;
+      for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) elems.push_back(e);
+      const int si = b.MuscleStructure(static_cast<int>(m));
+      const CurveReport cr = CurveBoundaryEdges(
+          &b.mesh, elems, [&](const Eigen::Vector3d& p) { return SurfaceTarget(b.all, si, b.c.gap, p); }, 0.1);
+      // The curved surface's volume was set on the remeshed surface assuming every
+      // mid-edge node reaches it; the ones held back (element validity) leave
+      // the FE volume a little short: one more normal offset of the free boundary
+      // nodes (FreeSurfaceWeight) on the Tet10 itself, as far as elements stay valid.
+      const double fe_offset = CorrectFeVolume(b, elems, si, b.all[si].target_volume);
+      b.notes.push_back(b.c.muscles[m].name + ": Tet10 volume offset of the free boundary " + Fmt(fe_offset, 3) + " mm");
+      b.notes.push_back(b.c.muscles[m].name + ": curved Tet10 boundary: " + std::to_string(cr.full) + " of " +
+                        std::to_string(cr.edges) + " boundary mid-edge nodes on the surface, " +
+                        std::to_string(cr.partial) + " part of the way, " + std::to_string(cr.kept) +
+                        " kept straight (element validity; " + std::to_string(cr.blended) +
+                        " interior mid nodes blended); largest move " + Fmt(cr.max_move) +
+                        " mm, smallest det J ratio " + Fmt(cr.min_ratio));
+    }
   // No muscle node inside a bone: straight Tet10 edges and TetGen's surface
   // Steiner points can cut the chord of a surface curved around a bone (the
   // humeral head); nodes closer than gap/2 are moved out to gap/2 along the
@@ -201,6 +271,21 @@ std::vector<int> FacetNodes(const std::vector<fem::Facet>& fs) {
   return n;
 }
 
+// Area of a boundary facet: its 6-node triangle split into four flat ones
+// through the mid-edge nodes (the corners' triangle for 3-node facets) [mm^2].
+double FacetArea(const fem::Mesh& m, const fem::Facet& f) {
+  auto tri = [&](int a, int b, int c) {
+    return 0.5 * (m.nodes[b] - m.nodes[a]).cross(m.nodes[c] - m.nodes[a]).norm();
+  };
+  const auto& n = f.nodes;
+  if (f.num_nodes < 6) return tri(n[0], n[1], n[2]);
+  return tri(n[0], n[3], n[5]) + tri(n[3], n[1], n[4]) + tri(n[5], n[4], n[2]) + tri(n[3], n[4], n[5]);
+}
+
+// Smallest attachment node set per bone: fewer would hold the MTU at (nearly) a
+// point, a singular constraint in the co-simulation.
+constexpr int kMinAttachmentNodes = 12;
+
 // 6. Attachment node sets: boundary nodes within contact distance of the bone
 // and within attachment_radius of a 1D path end on that bone.
 void Attachments(Build& b) {
@@ -211,36 +296,96 @@ void Attachments(Build& b) {
   for (size_t m = 0; m < nm; ++m) {
     const MuscleConfig& mc = b.c.muscles[m];
     const std::vector<int> surf = FacetNodes(b.facets[m]);
+    // The path ends of the Wu and the DAS3 paths of this MTU.
     std::vector<Eigen::Vector3d> o_pts, i_pts;
-    for (const std::string& path : mc.wu_paths) {
-      const auto pts = PathInFe(b.reg, b.c, mc, path);
-      if (pts.size() < 2) throw std::runtime_error(mc.name + ": 1D path '" + path + "' is not in " + b.c.skeleton);
-      o_pts.push_back(pts.front());
-      i_pts.push_back(pts.back());
-    }
+    for (const auto* paths : {&b.wu_paths[m], &b.das3_paths[m]})
+      for (const FePath& path : *paths) {
+        o_pts.push_back(path.points.front());
+        i_pts.push_back(path.points.back());
+      }
+    // Per attachment set (by name, e.g. "deltoid_origin_clavicle"): how it was found.
+    std::map<std::string, std::string> rules;
     auto pick = [&](const std::vector<std::string>& bones, const std::vector<Eigen::Vector3d>& ends, double radius,
                     const char* what, std::map<std::string, std::vector<int>>* by_bone) {
+      std::map<std::string, std::vector<int>> local;
+      if (!by_bone) by_bone = &local;
+      auto set_name = [&](const std::string& bn) {
+        return mc.name + "_" + what + (std::string(what) == "origin" ? "_" + bn : std::string());
+      };
       std::vector<int> set;
       std::string rule = "contact";
+      std::vector<int> near_ends;  // surface nodes within `radius` of a path end
       for (int v : surf) {
         const Eigen::Vector3d& p = b.mesh.nodes[v];
         double dmin = 1e300;
         for (const auto& e : ends) dmin = std::min(dmin, (p - e).norm());
         if (!ends.empty() && dmin > radius) continue;
+        near_ends.push_back(v);
         for (const std::string& bn : bones) {
           const int bi = b.BoneStructure(bn);
           if (b.BoneDistance(bi, p) < b.c.contact_distance) {
             set.push_back(v);
-            if (by_bone) (*by_bone)[bn].push_back(v);
+            (*by_bone)[bn].push_back(v);
             break;
           }
         }
       }
-      if (set.size() < 6) {
+      if (set.size() >= 6) {
+        // A bone that the muscle touches at only a few nodes (the coarse deltoid met the
+        // clavicle at one node: a point constraint) gets at least kMinAttachmentNodes: its
+        // contact nodes plus the nodes of the boundary facets nearest to that bone near the
+        // path ends.
+        for (const std::string& bn : bones) {
+          const auto found = by_bone->find(bn);
+          if (found == by_bone->end() || found->second.empty()) continue;  // not touching this bone
+          std::vector<int>& v = found->second;
+          if (static_cast<int>(v.size()) >= kMinAttachmentNodes) {
+            rules[set_name(bn)] = "contact";
+            continue;
+          }
+          const int bi = b.BoneStructure(bn);
+          const int contact = static_cast<int>(v.size());
+          // Whole boundary facets (all their nodes near the path ends), the nearest to the
+          // bone first (by their farthest corner), so that the set covers an area.
+          // Facets with a node of another bone's set are skipped (the sets stay disjoint).
+          const std::set<int> near(near_ends.begin(), near_ends.end()), mine(v.begin(), v.end()),
+              taken(set.begin(), set.end());
+          std::vector<std::pair<double, int>> by_distance;
+          for (size_t f = 0; f < b.facets[m].size(); ++f) {
+            const fem::Facet& fc = b.facets[m][f];
+            bool inside = true;
+            double d = 0;
+            for (int k = 0; k < fc.num_nodes; ++k) {
+              inside = inside && near.count(fc.nodes[k]) && (mine.count(fc.nodes[k]) || !taken.count(fc.nodes[k]));
+              if (k < 3) d = std::max(d, b.BoneDistance(bi, b.mesh.nodes[fc.nodes[k]]));
+            }
+            if (inside) by_distance.emplace_back(d, static_cast<int>(f));
+          }
+          std::sort(by_distance.begin(), by_distance.end());
+          std::set<int> in_set(set.begin(), set.end());
+          double farthest = 0;
+          for (size_t i = 0; i < by_distance.size() && static_cast<int>(v.size()) < kMinAttachmentNodes; ++i) {
+            const fem::Facet& fc = b.facets[m][by_distance[i].second];
+            for (int k = 0; k < fc.num_nodes; ++k)
+              if (in_set.insert(fc.nodes[k]).second) {
+                v.push_back(fc.nodes[k]);
+                set.push_back(fc.nodes[k]);
+              }
+            farthest = by_distance[i].first;
+          }
+          std::sort(v.begin(), v.end());
+          rules[set_name(bn)] = "contact at " + std::to_string(contact) + " node(s), plus the " +
+                                std::to_string(v.size() - contact) + " nodes of the boundary facets nearest to the " + bn + " (up to " +
+                                Fmt(farthest) + " mm from it)";
+        }
+        std::sort(set.begin(), set.end());
+        set.erase(std::unique(set.begin(), set.end()), set.end());
+      } else {
         // No contact near the path end (e.g. a tendon that stops short of the bone in the
         // segmentation): the surface nodes within 4 mm of the nearest one to the path end.
         rule = "nearest to the path end (no bone contact within " + Fmt(b.c.contact_distance, 1) + " mm)";
         set.clear();
+        by_bone->clear();
         // The surface nodes within 4 mm of the one nearest the path end, and at
         // least the 12 nearest (a coarse mesh would otherwise attach at a point).
         for (const auto& e : ends) {
@@ -248,28 +393,33 @@ void Attachments(Build& b) {
           for (int v : surf) by_distance.emplace_back((b.mesh.nodes[v] - e).norm(), v);
           std::sort(by_distance.begin(), by_distance.end());
           for (size_t i = 0; i < by_distance.size(); ++i)
-            if (i < 12 || by_distance[i].first < by_distance.front().first + 4.0) set.push_back(by_distance[i].second);
+            if (static_cast<int>(i) < kMinAttachmentNodes || by_distance[i].first < by_distance.front().first + 4.0)
+              set.push_back(by_distance[i].second);
         }
         std::sort(set.begin(), set.end());
         set.erase(std::unique(set.begin(), set.end()), set.end());
-        if (by_bone) {
-          // Assign each node to its nearest listed bone.
-          for (int v : set) {
-            std::string best;
-            double bd = 1e300;
-            for (const std::string& bn : bones) {
-              const double d = b.BoneDistance(b.BoneStructure(bn), b.mesh.nodes[v]);
-              if (d < bd) {
-                bd = d;
-                best = bn;
-              }
+        // Assign each node to its nearest listed bone.
+        for (int v : set) {
+          std::string best;
+          double bd = 1e300;
+          for (const std::string& bn : bones) {
+            const double d = b.BoneDistance(b.BoneStructure(bn), b.mesh.nodes[v]);
+            if (d < bd) {
+              bd = d;
+              best = bn;
             }
-            (*by_bone)[best].push_back(v);
           }
+          (*by_bone)[best].push_back(v);
         }
+        for (const auto& [bn, v] : *by_bone) rules[set_name(bn)] = rule;
       }
       if (set.empty()) throw std::runtime_error(mc.name + ": empty " + what + " attachment set");
       b.notes.push_back(mc.name + " " + what + ": " + std::to_string(set.size()) + " nodes (" + rule + ")");
+      for (const std::string& bn : bones) {
+        const auto it = rules.find(set_name(bn));
+        if (it != rules.end() && it->second.rfind("contact at", 0) == 0)
+          b.notes.push_back(set_name(bn) + ": " + it->second);
+      }
       return set;
     };
     b.insertion[m] = pick({mc.insertion_bone}, i_pts, mc.insertion_radius, "insertion", nullptr);
@@ -286,6 +436,38 @@ void Attachments(Build& b) {
       v = d;
     }
     if (b.origin[m].empty()) throw std::runtime_error(mc.name + ": origin and insertion areas coincide");
+    // Per attachment area: nodes, area, and how far the path ends on that bone are from it.
+    auto summarise = [&](const std::string& name, const std::string& bone, const std::vector<int>& set) {
+      AttachmentSummary a;
+      a.mtu = mc.name;
+      a.name = name;
+      a.bone = bone;
+      a.nodes = static_cast<int>(set.size());
+      const std::set<int> in(set.begin(), set.end());
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const fem::Facet& f : b.facets[m]) {
+        if (!in.count(f.nodes[0]) || !in.count(f.nodes[1]) || !in.count(f.nodes[2])) continue;
+        a.area_mm2 += FacetArea(b.mesh, f);
+      }
+      for (int v : set) c += b.mesh.nodes[v] / static_cast<double>(set.size());
+      a.centroid = c;
+      for (int src = 0; src < 2; ++src)
+        for (const FePath& path : src == 0 ? b.wu_paths[m] : b.das3_paths[m]) {
+          const bool insertion = name == mc.name + "_insertion";
+          const Eigen::Vector3d& e = insertion ? path.points.back() : path.points.front();
+          const std::string& eb = insertion ? path.bones.back() : path.bones.front();
+          if (eb != bone) continue;
+          double d = 1e300;
+          for (int v : set) d = std::min(d, (b.mesh.nodes[v] - e).norm());
+          (src == 0 ? a.wu_mm : a.das3_mm).push_back(d);
+          (src == 0 ? a.wu_centroid_mm : a.das3_centroid_mm).push_back((c - e).norm());
+        }
+      a.rule = rules.at(name);
+      b.attachments.push_back(a);
+    };
+    for (const auto& [bn, v] : b.origin_by_bone[m])
+      if (!v.empty()) summarise(mc.name + "_origin_" + bn, bn, v);
+    summarise(mc.name + "_insertion", mc.insertion_bone, b.insertion[m]);
   }
 }
 
@@ -312,7 +494,7 @@ void Fibres(Build& b) {
     for (size_t i = 0; i < elems[m].size(); ++i) {
       const int e = elems[m][i];
       const int bin = std::min(nbins - 1, static_cast<int>(b.potential_elem[m][i] * nbins));
-      const double vol = fem::SignedVolume(b.mesh, e);
+      const double vol = CurvedVolume(b.mesh, e);
       c[bin] += vol * Centroid(b.mesh, e);
       w[bin] += vol;
     }
@@ -363,8 +545,23 @@ void Regions(Build& b) {
       const int m = b.c.MuscleIndex(f.muscles[a]);
       const int o = b.MuscleStructure(b.c.MuscleIndex(f.muscles[1 - a]));
       const int tendon = id_of(f.muscles[a] + "_tendon");
-      for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e)
-        if (region[e] == tendon && StructureField(b.all, o, b.c.gap, Centroid(b.mesh, e)) < f.distance) region[e] = fid;
+      int n = 0;
+      double closest = 1e300;
+      for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
+        if (region[e] != tendon) continue;
+        // An element of the tendon with a corner within `distance` of the other
+        // MTU's surface (so that a coarse element one layer thick still counts).
+        double d = 1e300;
+        for (int k = 0; k < 4; ++k) d = std::min(d, StructureField(b.all, o, b.c.gap, b.mesh.nodes[b.mesh.Element(e)[k]]));
+        closest = std::min(closest, d);
+        if (d < f.distance) {
+          region[e] = fid;
+          ++n;
+        }
+      }
+      b.notes.push_back(f.name + ": " + std::to_string(n) + " " + f.muscles[a] + " tendon elements with a corner within " +
+                        Fmt(f.distance, 1) + " mm of " + f.muscles[1 - a] + " (closest tendon corner " + Fmt(closest, 2) +
+                        " mm)");
     }
   }
   // Drop regions without elements (e.g. no fusion zone at a coarse resolution) so
@@ -429,7 +626,7 @@ void Summaries(Build& b) {
     int tendon_n = 0;
     for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
       for (int v : b.mesh.Element(e)) nodes.insert(v);
-      const double vol = fem::SignedVolume(b.mesh, e);
+      const double vol = CurvedVolume(b.mesh, e);
       sm.fe_volume += vol;
       const std::string& rn = b.mesh.region_names[b.mesh.element_region[e]];
       if (rn != mc.name + "_belly") {
@@ -454,21 +651,47 @@ void Summaries(Build& b) {
       for (int bi = 0; bi < b.num_bones; ++bi) sm.min_bone_distance = std::min(sm.min_bone_distance, b.BoneDistance(bi, b.mesh.nodes[v]));
     sm.origin_nodes = static_cast<int>(b.origin[m].size());
     sm.insertion_nodes = static_cast<int>(b.insertion[m].size());
-    // Line of action against the 1D paths (mean over the paths of the MTU).
+    // Line of action against the 1D paths (mean over the paths of the MTU):
+    // angle between the end-to-end directions, distance at origin and insertion.
     const auto& L = b.loa[m];
-    if (L.size() >= 2 && !mc.wu_paths.empty()) {
-      double ang = 0, dorg = 0, dins = 0;
-      for (const std::string& path : mc.wu_paths) {
-        const auto P = PathInFe(b.reg, b.c, mc, path);
+    auto compare = [&](const std::vector<FePath>& paths, double* ang, double* dorg, double* dins) {
+      if (L.size() < 2 || paths.empty()) return;
+      *ang = *dorg = *dins = 0;
+      for (const FePath& path : paths) {
+        const auto& P = path.points;
         const Eigen::Vector3d u = (L.back() - L.front()).normalized(), w = (P.back() - P.front()).normalized();
-        ang += std::acos(std::clamp(u.dot(w), -1.0, 1.0)) * 180 / M_PI;
-        dorg += (L.front() - P.front()).norm();
-        dins += (L.back() - P.back()).norm();
+        *ang += std::acos(std::clamp(u.dot(w), -1.0, 1.0)) * 180 / M_PI;
+        *dorg += (L.front() - P.front()).norm();
+        *dins += (L.back() - P.back()).norm();
       }
-      const double n = static_cast<double>(mc.wu_paths.size());
-      sm.loa_angle_deg = ang / n;
-      sm.loa_origin_mm = dorg / n;
-      sm.loa_insertion_mm = dins / n;
+      const double n = static_cast<double>(paths.size());
+      *ang /= n;
+      *dorg /= n;
+      *dins /= n;
+    };
+    compare(b.wu_paths[m], &sm.loa_angle_deg, &sm.loa_origin_mm, &sm.loa_insertion_mm);
+    compare(b.das3_paths[m], &sm.das3_angle_deg, &sm.das3_origin_mm, &sm.das3_insertion_mm);
+    sm.das3_paths = static_cast<int>(b.das3_paths[m].size());
+    sm.tendon_length_mm = mc.tendon_length;
+    sm.tendon_source = mc.tendon_source;
+    for (const FePath& p : b.wu_paths[m])
+      if (auto it = b.wu_tendons.find(p.name); it != b.wu_tendons.end())
+        sm.wu_tendon_slack += (sm.wu_tendon_slack.empty() ? "" : ", ") + p.name + " " +
+                              Fmt(it->second.tendon_slack_length / kMetresPerMm, 1);
+    if (!sm.wu_tendon_slack.empty()) sm.wu_tendon_slack += " mm";
+    double wf = 0, wl = 0, lo = 1e300, hi = 0;
+    for (const FePath& p : b.das3_paths[m])
+      if (auto it = b.das3_tendons.find(p.name); it != b.das3_tendons.end()) {
+        const double L = it->second.tendon_slack_length / kMetresPerMm, F = it->second.max_isometric_force;
+        wf += F;
+        wl += F * L;
+        lo = std::min(lo, L);
+        hi = std::max(hi, L);
+      }
+    if (wf > 0) {
+      sm.das3_tendon_slack_mean_mm = wl / wf;
+      sm.das3_tendon_slack_min_mm = lo;
+      sm.das3_tendon_slack_max_mm = hi;
     }
     b.mtus.push_back(sm);
   }
@@ -564,18 +787,48 @@ void WriteReports(const Build& b, const BuildResult& r, const std::string& dir) 
   q << "surfaces:\n";
   for (const auto& s : b.all) q << s.log;
   q << "\nregistration (FE frame -> skeleton body frames; similarity fit per bone, then IK for q_ref):\n";
+  q << "  (joint centres weigh " << Fmt(kJointCentreWeight, 0) << " x the skin-marker landmarks in the fits and the IK)\n";
   for (const auto& br : b.reg.bones)
-    q << "  " << br.bone << " -> " << br.body << ": scale " << Fmt(br.S.s, 4) << ", RMS " << Fmt(br.rms_mm) << " mm\n";
+    q << "  " << br.bone << " -> " << br.body << ": " << br.scale_decision << "; RMS " << Fmt(br.rms_mm)
+      << " mm (rigid " << Fmt(br.rigid_rms_mm) << ", scaled " << Fmt(br.scaled_rms_mm) << ")\n";
   for (const auto& lr : b.reg.residuals)
-    q << "  " << lr.bone << " " << lr.landmark << ": fit " << Fmt(lr.fit_mm) << " mm, IK " << Fmt(lr.ik_mm)
-      << " mm  (" << lr.rule << ")\n";
+    q << "  " << lr.bone << " " << lr.landmark << (lr.joint_centre ? " (joint centre)" : "") << ": fit "
+      << Fmt(lr.fit_mm) << " mm, IK " << Fmt(lr.ik_mm) << " mm  (" << lr.rule << ")\n";
   q << "  IK RMS " << Fmt(b.reg.ik_rms_mm) << " mm; q_ref:";
   for (size_t i = 0; i < b.reg.coordinate_names.size(); ++i) {
     const double v = b.reg.q_ref[i];
     const bool rot = b.reg.system->coordinate(static_cast<int>(i)).rotational;
     q << " " << b.reg.coordinate_names[i] << "=" << Fmt(rot ? v * 180 / M_PI : v, rot ? 2 : 4) << (rot ? "deg" : "m");
   }
-  q << "\n\nMTUs:\n";
+  if (!b.das3.bones.empty()) {
+    q << "\n\nDAS3 check (" << b.c.das3 << "): DAS3 bones into the Wu body frames by their own joint centres (weight "
+      << Fmt(kJointCentreWeight, 0) << ") and the landmark rules; surface distance to the registered BodyParts3D bone:\n";
+    for (const Das3Bone& db : b.das3.bones) {
+      q << "  " << db.bone << " (" << db.body << " -> " << db.fit.body << "): " << db.fit.scale_decision << "; RMS "
+        << Fmt(db.fit.rms_mm) << " mm; surface distance mean " << Fmt(db.mean_mm) << " mm, 95 % " << Fmt(db.p95_mm)
+        << " mm, max " << Fmt(db.max_mm) << " mm\n";
+      for (const auto& n : db.notes) q << "    " << n << "\n";
+      for (const auto& lr : db.residuals)
+        q << "    " << lr.landmark << (lr.joint_centre ? " (joint centre)" : "") << ": fit " << Fmt(lr.fit_mm)
+          << " mm  (" << lr.rule << ")\n";
+    }
+  }
+  q << "\nattachments (node set: nodes, area; distance of each Wu / DAS3 path end on that bone to the nearest node "
+       "of the set, mean (max) [mm]):\n";
+  auto mean_max = [](const std::vector<double>& v) {
+    if (v.empty()) return std::string("-");
+    double s = 0, mx = 0;
+    for (double x : v) {
+      s += x;
+      mx = std::max(mx, x);
+    }
+    return Fmt(s / v.size(), 1) + " (" + Fmt(mx, 1) + ", " + std::to_string(v.size()) + " paths)";
+  };
+  for (const auto& a : b.attachments)
+    q << "  " << a.name << ": " << a.nodes << " nodes, " << Fmt(a.area_mm2, 0) << " mm^2; Wu " << mean_max(a.wu_mm)
+      << ", DAS3 " << mean_max(a.das3_mm) << "; to the centroid: Wu " << mean_max(a.wu_centroid_mm) << ", DAS3 "
+      << mean_max(a.das3_centroid_mm) << "  (" << a.rule << ")\n";
+  q << "\nMTUs:\n";
   for (const auto& m : r.mtus) {
     q << "  " << m.name << ": " << m.elements << " Tet10, " << m.nodes << " nodes; volume FE " << Fmt(m.fe_volume / 1000)
       << " cm^3, source " << Fmt(m.source_volume / 1000) << " cm^3 (" << Fmt(100 * (m.fe_volume / m.source_volume - 1))
@@ -587,25 +840,51 @@ void WriteReports(const Build& b, const BuildResult& r, const std::string& dir) 
       << m.insertion_nodes << " nodes; tendon " << Fmt(m.tendon_volume / 1000) << " cm^3, thickness "
       << Fmt(m.tendon_thickness_mm, 1) << " mm = " << Fmt(m.tendon_elements_through, 1)
       << " elements; line of action vs Wu path(s): angle " << Fmt(m.loa_angle_deg, 1) << " deg, origin "
-      << Fmt(m.loa_origin_mm, 1) << " mm, insertion " << Fmt(m.loa_insertion_mm, 1) << " mm\n";
+      << Fmt(m.loa_origin_mm, 1) << " mm, insertion " << Fmt(m.loa_insertion_mm, 1) << " mm; vs the "
+      << m.das3_paths << " DAS3 paths: angle " << Fmt(m.das3_angle_deg, 1) << " deg, origin "
+      << Fmt(m.das3_origin_mm, 1) << " mm, insertion " << Fmt(m.das3_insertion_mm, 1) << " mm\n";
+    q << "    tendon region: " << Fmt(m.tendon_length_mm, 1) << " mm from the insertion (" << m.tendon_source
+      << "); 1D tendon slack lengths: Wu " << (m.wu_tendon_slack.empty() ? "-" : m.wu_tendon_slack);
+    if (m.das3_tendon_slack_mean_mm > 0)
+      q << ", DAS3 " << Fmt(m.das3_tendon_slack_mean_mm, 1) << " mm (force-weighted mean of " << m.das3_paths
+        << ", " << Fmt(m.das3_tendon_slack_min_mm, 0) << "-" << Fmt(m.das3_tendon_slack_max_mm, 0) << " mm)";
+    q << "\n";
   }
   q << "\nnotes:\n";
   for (const auto& n : b.notes) q << "  " << n << "\n";
   std::ofstream csv(dir + "/quality.csv");
   csv << "mtu,elements,nodes,fe_volume_mm3,source_volume_mm3,published_volume_mm3,min_dihedral_deg,max_radius_edge,"
          "min_bone_distance_mm,origin_nodes,insertion_nodes,tendon_volume_mm3,tendon_thickness_mm,"
-         "tendon_elements_through,loa_angle_deg,loa_origin_mm,loa_insertion_mm\n";
+         "tendon_elements_through,loa_angle_deg,loa_origin_mm,loa_insertion_mm,das3_angle_deg,das3_origin_mm,"
+         "das3_insertion_mm\n";
   for (const auto& m : r.mtus)
     csv << m.name << "," << m.elements << "," << m.nodes << "," << m.fe_volume << "," << m.source_volume << ","
         << m.published_volume << "," << m.min_dihedral_deg << "," << m.max_radius_edge << "," << m.min_bone_distance
         << "," << m.origin_nodes << "," << m.insertion_nodes << "," << m.tendon_volume << "," << m.tendon_thickness_mm
         << "," << m.tendon_elements_through << "," << m.loa_angle_deg << "," << m.loa_origin_mm << ","
-        << m.loa_insertion_mm << "\n";
+        << m.loa_insertion_mm << "," << m.das3_angle_deg << "," << m.das3_origin_mm << "," << m.das3_insertion_mm
+        << "\n";
+  std::ofstream ac(dir + "/attachments.csv");
+  ac << "node_set,mtu,bone,nodes,area_mm2,centroid_x_mm,centroid_y_mm,centroid_z_mm,wu_paths,wu_mean_mm,"
+        "das3_paths,das3_mean_mm,rule\n";
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? -1.0 : s / v.size();
+  };
+  for (const auto& a : b.attachments)
+    ac << a.name << "," << a.mtu << "," << a.bone << "," << a.nodes << "," << a.area_mm2 << "," << a.centroid.x() << ","
+       << a.centroid.y() << "," << a.centroid.z() << "," << a.wu_mm.size() << "," << mean(a.wu_mm) << ","
+       << a.das3_mm.size() << "," << mean(a.das3_mm) << ",\"" << a.rule << "\"\n";
   std::ofstream lm(dir + "/registration.csv");
-  lm << "bone,landmark,x_mm,y_mm,z_mm,fit_residual_mm,ik_residual_mm,rule\n";
+  lm << "source,bone,landmark,joint_centre,x_mm,y_mm,z_mm,fit_residual_mm,ik_residual_mm,rule\n";
   for (const auto& l : b.reg.residuals)
-    lm << l.bone << "," << l.landmark << "," << l.p_F.x() << "," << l.p_F.y() << "," << l.p_F.z() << "," << l.fit_mm << ","
-       << l.ik_mm << ",\"" << l.rule << "\"\n";
+    lm << "BodyParts3D," << l.bone << "," << l.landmark << "," << l.joint_centre << "," << l.p_F.x() << "," << l.p_F.y()
+       << "," << l.p_F.z() << "," << l.fit_mm << "," << l.ik_mm << ",\"" << l.rule << "\"\n";
+  for (const Das3Bone& db : b.das3.bones)
+    for (const auto& l : db.residuals)
+      lm << "DAS3," << l.bone << "," << l.landmark << "," << l.joint_centre << "," << l.p_F.x() << "," << l.p_F.y()
+         << "," << l.p_F.z() << "," << l.fit_mm << ",,\"" << l.rule << "\"\n";
   std::ofstream loa(dir + "/lines_of_action.csv");
   loa << "mtu,point,x_mm,y_mm,z_mm\n";
   for (size_t m = 0; m < b.loa.size(); ++m)
@@ -639,13 +918,42 @@ BuildResult BuildModel(const ModelConfig& config, const BuildOptions& opt) {
   std::filesystem::create_directories(opt.out_dir + "/bones");
   Build b(c, res, opt.log);
   b.num_bones = static_cast<int>(c.bones.size());
-  b.Log("surfaces (" + res.name + "):");
-  b.all = BuildSurfaces(c, res, opt.log);
+  // Registration first (it needs only the bone surfaces as read): the tendon
+  // refinement zones sit around the registered 1D path insertions.
   b.Log("registration:");
   std::map<std::string, fem::TriSurface> bone_src;
-  for (int i = 0; i < b.num_bones; ++i) bone_src[b.all[i].name] = b.all[i].parts.front();
+  for (const BoneConfig& bc : c.bones) {
+    std::string ignored;
+    bone_src[bc.name] = LoadSurface(bc.surface, bc.name, &ignored);
+  }
   b.reg = RegisterToSkeleton(c, bone_src);
   b.Log("  IK RMS " + Fmt(b.reg.ik_rms_mm) + " mm");
+  b.das3 = RegisterDas3(c, b.reg, bone_src);
+  b.wu_tendons = ReadTendonSlackLengths(c.skeleton);
+  if (!c.das3.empty()) b.das3_tendons = ReadTendonSlackLengths(c.das3);
+  for (const Das3Bone& db : b.das3.bones)
+    b.Log("  DAS3 " + db.bone + ": landmark RMS " + Fmt(db.fit.rms_mm) + " mm, surface distance to BodyParts3D mean " +
+          Fmt(db.mean_mm) + " mm, 95 % " + Fmt(db.p95_mm) + " mm");
+  b.wu_paths.assign(c.muscles.size(), {});
+  b.das3_paths.assign(c.muscles.size(), {});
+  std::vector<RefinementZone> zones;
+  for (size_t m = 0; m < c.muscles.size(); ++m) {
+    for (const std::string& path : c.muscles[m].wu_paths) {
+      FePath p = WuPathInFe(b.reg, c, c.muscles[m], path);
+      if (p.points.size() < 2) throw std::runtime_error(c.muscles[m].name + ": 1D path '" + path + "' is not in " + c.skeleton);
+      b.wu_paths[m].push_back(p);
+    }
+    if (!c.muscles[m].das3_paths.empty()) {
+      b.das3_paths[m] = Das3PathsInFe(b.das3, b.reg, c, c.muscles[m]);
+      if (b.das3_paths[m].empty())
+        throw std::runtime_error(c.muscles[m].name + ": no DAS3 path matches das3_paths in " + c.das3);
+    }
+    for (const auto* paths : {&b.wu_paths[m], &b.das3_paths[m]})
+      for (const FePath& p : *paths)
+        zones.push_back({static_cast<int>(m), p.points.back(), c.muscles[m].tendon_length + res.tendon_margin});
+  }
+  b.Log("surfaces (" + res.name + "):");
+  b.all = BuildSurfaces(c, res, opt.log, zones);
   std::filesystem::create_directories(opt.out_dir + "/surfaces");
   for (int i = b.num_bones; i < static_cast<int>(b.all.size()); ++i)
     WriteObj(opt.out_dir + "/surfaces/" + b.all[i].name + ".obj", b.all[i].surface, c.notice);
@@ -661,6 +969,7 @@ BuildResult BuildModel(const ModelConfig& config, const BuildOptions& opt) {
   BuildResult r;
   r.mesh = b.mesh;
   r.mtus = b.mtus;
+  r.attachments = b.attachments;
   r.dofs = 3 * b.mesh.NumNodes();
   const TetQuality all_q = MeasureTets(b.mesh);
   r.min_dihedral_deg = all_q.min_dihedral_deg;
@@ -692,7 +1001,8 @@ BuildResult BuildModel(const ModelConfig& config, const BuildOptions& opt) {
     for (int bi = 0; bi < b.num_bones; ++bi) bones.push_back(b.all[bi].surface);
     RenderModelPng(opt.out_dir + "/model.png", bones, b.mesh, b.elem_range, c.R_GF);
   }
-  r.files = {vtu, base + ".pvd", base + ".xml", "quality.txt", "quality.csv", "registration.csv", "lines_of_action.csv",
+  r.files = {vtu, base + ".pvd", base + ".xml", "quality.txt", "quality.csv", "registration.csv", "attachments.csv",
+             "lines_of_action.csv",
              "frames.txt", "NOTICE.md"};
   if (opt.render) r.files.push_back("model.png");
   return r;

@@ -142,9 +142,14 @@ void RenderModelPng(const std::string& path, const std::vector<fem::TriSurface>&
   side.row(0) = Eigen::Vector3d::UnitX().transpose();
   side.row(1) = Eigen::Vector3d::UnitY().transpose();
   side.row(2) = Eigen::Vector3d::UnitZ().transpose();
-  const double scale = 0.9 * std::min(width / 2.0, static_cast<double>(height)) / extent;
-  const View views[2] = {{front * R_GF, centre, scale, width / 4, height / 2},
-                         {side * R_GF, centre, scale, 3 * width / 4, height / 2}};
+  Eigen::Matrix3d back;  // from behind (posterior): view z = -ground X, screen x = subject's right
+  back.row(0) = Eigen::Vector3d::UnitZ().transpose();
+  back.row(1) = Eigen::Vector3d::UnitY().transpose();
+  back.row(2) = -Eigen::Vector3d::UnitX().transpose();
+  const double scale = 0.9 * std::min(width / 3.0, static_cast<double>(height)) / extent;
+  const View views[3] = {{front * R_GF, centre, scale, width / 6, height / 2},
+                         {side * R_GF, centre, scale, width / 2, height / 2},
+                         {back * R_GF, centre, scale, 5 * width / 6, height / 2}};
   static const Eigen::Vector3d kColours[] = {{0.85, 0.30, 0.25}, {0.25, 0.55, 0.90}, {0.30, 0.75, 0.35},
                                              {0.95, 0.70, 0.20}, {0.65, 0.40, 0.80}, {0.40, 0.80, 0.80}};
   const std::vector<fem::Facet> boundary = fem::BoundaryFacets(mesh);
@@ -156,15 +161,26 @@ void RenderModelPng(const std::string& path, const std::vector<fem::TriSurface>&
       int m = 0;
       for (size_t k = 0; k < mtu.size(); ++k)
         if (f.element >= mtu[k].first && f.element < mtu[k].second) m = static_cast<int>(k);
-      Triangle(c, v, mesh.nodes[f.nodes[0]], mesh.nodes[f.nodes[1]], mesh.nodes[f.nodes[2]], kColours[m % 6]);
+      const auto& n = f.nodes;
+      const Eigen::Vector3d& col = kColours[m % 6];
+      if (f.num_nodes == 6) {  // curved facet: its four sub-triangles through the mid-edge nodes
+        Triangle(c, v, mesh.nodes[n[0]], mesh.nodes[n[3]], mesh.nodes[n[5]], col);
+        Triangle(c, v, mesh.nodes[n[3]], mesh.nodes[n[1]], mesh.nodes[n[4]], col);
+        Triangle(c, v, mesh.nodes[n[5]], mesh.nodes[n[4]], mesh.nodes[n[2]], col);
+        Triangle(c, v, mesh.nodes[n[3]], mesh.nodes[n[4]], mesh.nodes[n[5]], col);
+      } else {
+        Triangle(c, v, mesh.nodes[n[0]], mesh.nodes[n[1]], mesh.nodes[n[2]], col);
+      }
     }
-    if (!mesh.element_fiber.empty())
-      for (int e = 0; e < mesh.NumElements(); e += 3) {
+    if (!mesh.element_fiber.empty()) {
+      const int every = std::max(1, mesh.NumElements() / 1500);
+      for (int e = 0; e < mesh.NumElements(); e += every) {
         const auto el = mesh.Element(e);
         const Eigen::Vector3d x = 0.25 * (mesh.nodes[el[0]] + mesh.nodes[el[1]] + mesh.nodes[el[2]] + mesh.nodes[el[3]]);
         const Eigen::Vector3d d = 3.0 * mesh.element_fiber[e];
         Line(c, v, x - d, x + d, Eigen::Vector3d(0.15, 0.1, 0.1));
       }
+    }
   }
   WritePng(path, c.img);
 }

@@ -24,12 +24,13 @@ struct Image {
 void WritePng(const std::string& path, const Image& image);
 
 // Renders the bones (grey), each MTU's boundary (one colour per MTU) and its
-// fibres (dark segments at element centroids, every few elements) seen from
-// the front (anterior) and from the side (lateral) of the body, side by side.
+// fibres (dark segments at element centroids, about 1,500 of them) seen from
+// the front (anterior), the side (lateral) and the back (posterior), side by
+// side; curved Tet10 facets are drawn through their mid-edge nodes.
 // R_GF rotates FE coordinates to OpenSim ground axes (X anterior, Y up, Z right).
 void RenderModelPng(const std::string& path, const std::vector<fem::TriSurface>& bones, const fem::Mesh& mesh,
                     const std::vector<std::pair<int, int>>& mtu_elements, const Eigen::Matrix3d& R_GF,
-                    int width = 1600, int height = 1000);
+                    int width = 1800, int height = 800);
 
 // ASCII VTK PolyData of a triangle surface.
 void WriteVtp(const std::string& path, const fem::TriSurface& s);

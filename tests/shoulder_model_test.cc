@@ -1,14 +1,24 @@
 // The shoulder model builder end to end on the shipped surfaces
 // (models/shoulder, never ../shared): the coarse resolution is rebuilt into a
-// temporary folder and must reproduce the committed files, keep every MTU
-// within 2 % of its source volume, leave no muscle node inside a bone (checked
-// with an independent ray-parity test against the written bone surfaces), give
-// valid elements, and be stress-free at q_ref (one solver step with the
-// attachments held returns u = 0). Bad input gives errors naming the file.
+// temporary folder and must reproduce the committed files, stay at most about
+// 20,000 dofs, keep every MTU within 2 % of its source volume (measured here
+// independently: the divergence theorem over the written curved Tet10
+// boundary), leave no muscle node inside a bone (an independent ray-parity
+// test against the written bone surfaces), give valid elements (det J > 0 at
+// the quadrature points and on a lattice in every curved Tet10, computed here
+// from the shape functions), carry the supraspinatus/infraspinatus fusion zone
+// and attachment areas of at least 12 nodes (contact sets on the source bone),
+// and be stress-free at q_ref (one solver step with the attachments held
+// returns u = 0). Bad input gives errors naming the file.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +26,7 @@
 #include "fem/io/problem.h"
 #include "fem/io/surface_reader.h"
 #include "fem/io/vtu_reader.h"
+#include "fem/shape.h"
 #include "fem/solver.h"
 #include "meshing/model_builder.h"
 #include "meshing/model_config.h"
@@ -57,15 +68,141 @@ void RebuildReproducesTheCommittedFiles(const Built& b) {
   EXPECT_EQ(test::Slurp(*dir_ + "/shoulder_coarse.xml"), test::Slurp(kModelDir + "/coarse/shoulder_coarse.xml"));
 }
 
+// The MTUs of the written mesh as its connected element sets (each MTU is
+// meshed on its own, so they share no node), named by the region-name prefix of
+// their non-fusion elements.
+std::map<std::string, std::vector<int>> MtuElements(const fem::Mesh& mesh) {
+  std::vector<int> parent(mesh.NumNodes());
+  for (int v = 0; v < mesh.NumNodes(); ++v) parent[v] = v;
+  std::function<int(int)> root = [&](int v) { return parent[v] == v ? v : parent[v] = root(parent[v]); };
+  for (int e = 0; e < mesh.NumElements(); ++e)
+    for (int v : mesh.Element(e)) parent[root(v)] = root(mesh.Element(e)[0]);
+  std::map<int, std::vector<int>> by_root;
+  std::map<int, std::string> name;
+  for (int e = 0; e < mesh.NumElements(); ++e) {
+    const int r = root(mesh.Element(e)[0]);
+    by_root[r].push_back(e);
+    const std::string& rn = mesh.region_names[mesh.element_region[e]];
+    for (const char* suffix : {"_belly", "_tendon"})
+      if (rn.size() > std::string(suffix).size() && rn.compare(rn.size() - std::string(suffix).size(), std::string::npos, suffix) == 0)
+        name[r] = rn.substr(0, rn.size() - std::string(suffix).size());
+  }
+  std::map<std::string, std::vector<int>> out;
+  for (const auto& [r, elems] : by_root) out[name[r]] = elems;
+  return out;
+}
+
+// Volume of an element set by the divergence theorem: (1/3) the integral of
+// x.n over its boundary facets, each a 6-node triangle (7-point degree-5 rule,
+// exact for the quadratic facets of Tet10 elements) [mm^3].
+double BoundaryVolume(const fem::Mesh& mesh, const std::vector<int>& elements) {
+  fem::Mesh sub;
+  sub.element_type = mesh.element_type;
+  sub.nodes = mesh.nodes;
+  for (int e : elements)
+    for (int v : mesh.Element(e)) sub.connectivity.push_back(v);
+  const double a = 0.059715871789770, b = 0.470142064105115, c = 0.797426985353087, d = 0.101286507323456;
+  const double L[7][3] = {{1.0 / 3, 1.0 / 3, 1.0 / 3}, {a, b, b}, {b, a, b}, {b, b, a}, {c, d, d}, {d, c, d}, {d, d, c}};
+  const double W[7] = {0.225, 0.132394152788506, 0.132394152788506, 0.132394152788506,
+                       0.125939180544827, 0.125939180544827, 0.125939180544827};
+  double v = 0;
+  for (const fem::Facet& f : fem::BoundaryFacets(sub)) {
+    const auto& n = f.nodes;
+    const Eigen::Vector3d &x1 = mesh.nodes[n[0]], &x2 = mesh.nodes[n[1]], &x3 = mesh.nodes[n[2]];
+    const Eigen::Vector3d &m12 = mesh.nodes[n[3]], &m23 = mesh.nodes[n[4]], &m31 = mesh.nodes[n[5]];
+    for (int q = 0; q < 7; ++q) {
+      const double l1 = L[q][0], l2 = L[q][1], l3 = L[q][2];
+      const Eigen::Vector3d x = x1 * l1 * (2 * l1 - 1) + x2 * l2 * (2 * l2 - 1) + x3 * l3 * (2 * l3 - 1) +
+                                4 * (m12 * l1 * l2 + m23 * l2 * l3 + m31 * l3 * l1);
+      const Eigen::Vector3d xs = -x1 * (4 * l1 - 1) + x2 * (4 * l2 - 1) + 4 * (m12 * (l1 - l2) + (m23 - m31) * l3);
+      const Eigen::Vector3d xt = -x1 * (4 * l1 - 1) + x3 * (4 * l3 - 1) + 4 * ((m23 - m12) * l2 + m31 * (l1 - l3));
+      v += W[q] * 0.5 * x.dot(xs.cross(xt)) / 3.0;
+    }
+  }
+  return v;
+}
+
 void MtuVolumesWithinTwoPercentOfTheSourceSurfaces(const Built& b) {
   const meshing::BuildResult* result_ = b.result_;
   ASSERT_EQ(result_->mtus.size(), 4u);
+  const auto mtus = MtuElements(result_->mesh);
+  ASSERT_EQ(mtus.size(), 4u);
   for (const auto& m : result_->mtus) {
-    EXPECT_NEAR(m.fe_volume / m.source_volume, 1.0, 0.02) << m.name;
+    // Source: the enclosed volume of the shipped surfaces; FE: the written mesh's curved boundary.
+    ASSERT_TRUE(mtus.count(m.name)) << m.name;
+    const double v = BoundaryVolume(result_->mesh, mtus.at(m.name));
+    EXPECT_NEAR(v / m.source_volume, 1.0, 0.02) << m.name;
+    EXPECT_NEAR(v, m.fe_volume, 1e-6 * m.fe_volume) << m.name << ": the builder's own volume integral";
     EXPECT_GT(m.origin_nodes, 0) << m.name;
     EXPECT_GT(m.insertion_nodes, 0) << m.name;
   }
-  EXPECT_LE(result_->dofs, 30000);  // coarse: about 20k dofs (see README for the measured count)
+  EXPECT_LE(result_->dofs, 20000);  // coarse: at most about 20,000 dofs
+}
+
+// Shortest distance from p to a triangle surface: the minimum over triangles of
+// the distance to the triangle (the plane inside it, else the nearest edge) [mm].
+double DistanceToSurface(const fem::TriSurface& s, const Eigen::Vector3d& p) {
+  auto segment = [](const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    return (p - (a + t * (b - a))).norm();
+  };
+  double best = 1e300;
+  for (const auto& t : s.triangles) {
+    const Eigen::Vector3d &a = s.vertices[t[0]], &b = s.vertices[t[1]], &c = s.vertices[t[2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d q = p - n.dot(p - a) * n;  // projection onto the plane
+    const bool inside = ((b - a).cross(q - a)).dot(n) >= 0 && ((c - b).cross(q - b)).dot(n) >= 0 &&
+                        ((a - c).cross(q - c)).dot(n) >= 0;
+    best = std::min(best, inside ? std::abs(n.dot(p - a)) : std::min({segment(p, a, b), segment(p, b, c), segment(p, c, a)}));
+  }
+  return best;
+}
+
+void FusionZoneAndAttachmentAreas(const Built& b) {
+  const fem::Mesh& mesh = b.result_->mesh;
+  // The fusion zone is a region with elements of both supraspinatus and infraspinatus.
+  int fusion = -1;
+  for (size_t r = 0; r < mesh.region_names.size(); ++r)
+    if (mesh.region_names[r] == "supraspinatus_infraspinatus_fusion") fusion = static_cast<int>(r);
+  ASSERT_GE(fusion, 0) << "no fusion region";
+  const auto mtus = MtuElements(mesh);
+  for (const char* m : {"supraspinatus", "infraspinatus"}) {
+    int n = 0;
+    for (int e : mtus.at(m)) n += mesh.element_region[e] == fusion;
+    EXPECT_GT(n, 0) << m << " has no fusion-zone element";
+  }
+  // Each attachment set: at least 12 nodes, a positive area, and a stated rule;
+  // a set found from bone contact lies within the contact distance of the
+  // anatomical bone: the shipped source surface (not the builder's level set,
+  // whose smoothed signed distance on the voxel grid decided the contact, so
+  // one voxel of tolerance; and not the written bones/*.obj, a remesh at the
+  // resolution's bone edge that departs from the source at the thin scapula
+  // borders).
+  ASSERT_FALSE(b.result_->attachments.empty());
+  const meshing::ModelConfig c = meshing::ReadModelConfig(kModelDir + "/shoulder_model.xml");
+  const double tolerance = c.contact_distance + c.Resolution("coarse").voxel;
+  std::map<std::string, fem::TriSurface> bones;
+  for (const meshing::BoneConfig& bone : c.bones) {
+    fem::TriSurface s = fem::io::ReadSurface(bone.surface.path);
+    for (auto& x : s.vertices) x *= bone.surface.to_mm;
+    bones[bone.name] = s;
+  }
+  for (const auto& a : b.result_->attachments) {
+    EXPECT_GE(a.nodes, 12) << a.name;
+    EXPECT_GT(a.area_mm2, 0.0) << a.name;
+    EXPECT_FALSE(a.rule.empty()) << a.name;
+    ASSERT_TRUE(mesh.node_sets.count(a.name)) << a.name;
+    EXPECT_EQ(static_cast<int>(mesh.node_sets.at(a.name).size()), a.nodes) << a.name;
+    if (a.rule != "contact") continue;
+    int far = 0;
+    double worst = 0;
+    for (int v : mesh.node_sets.at(a.name)) {
+      const double d = DistanceToSurface(bones.at(a.bone), mesh.nodes[v]);
+      worst = std::max(worst, d);
+      far += d > tolerance;
+    }
+    EXPECT_EQ(far, 0) << a.name << " worst " << worst << " mm (tolerance " << tolerance << " mm)";
+  }
 }
 
 // Ray parity along +z against a closed triangle surface.
@@ -96,10 +233,56 @@ void NoMuscleNodeInsideABone(const Built& b) {
   for (const auto& m : result_->mtus) EXPECT_GT(m.min_bone_distance, 0.0) << m.name;
 }
 
+// det J of every element of the written (curved Tet10) mesh, computed here from
+// the shape functions: positive at the solver's quadrature points, and at every
+// point of a barycentric lattice (spacing 1/8: corners, mid-edges and 159
+// more; det J is a cubic, so the lattice samples it well between the
+// quadrature points). Returns the smallest min / max det J ratio of an element.
+double CheckPositiveJacobians(const fem::Mesh& mesh) {
+  const int n = mesh.NodesPerElem();
+  std::vector<Eigen::Vector3d> lattice;
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; i + j <= 8; ++j)
+      for (int k = 0; i + j + k <= 8; ++k) lattice.emplace_back(i / 8.0, j / 8.0, k / 8.0);
+  std::vector<double> N(n);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> dN(n, 3);
+  auto det = [&](int e, const Eigen::Vector3d& xi) {
+    fem::ShapeFunctions(mesh.element_type, xi, N.data(), &dN);
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int a = 0; a < n; ++a) J += mesh.nodes[mesh.Element(e)[a]] * dN.row(a);
+    return J.determinant();
+  };
+  int bad_qp = 0, bad_lattice = 0;
+  double worst_ratio = 1e300;
+  for (int e = 0; e < mesh.NumElements(); ++e) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& q : fem::StiffnessRule(mesh.element_type)) {
+      const double d = det(e, q.xi);
+      bad_qp += !(d > 0);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    for (const auto& xi : lattice) {
+      const double d = det(e, xi);
+      bad_lattice += !(d > 0);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    worst_ratio = std::min(worst_ratio, lo / hi);
+  }
+  EXPECT_EQ(bad_qp, 0) << "quadrature points with det J <= 0";
+  EXPECT_EQ(bad_lattice, 0) << "lattice points with det J <= 0";
+  return worst_ratio;
+}
+
 void ValidElementsAndStressFreeAtQref(const Built& b) {
   const std::string* dir_ = b.dir_;
   fem::io::Problem p = fem::io::ReadProblem(*dir_ + "/shoulder_coarse.xml");  // validates the mesh
   EXPECT_EQ(p.model.mesh.element_type, fem::ElementType::kTet10);
+  const double ratio = CheckPositiveJacobians(p.model.mesh);
+  EXPECT_GT(ratio, 0.0);
+  std::printf("coarse model: %d Tet10, smallest det J ratio (min / max per element) %.3f\n",
+              p.model.mesh.NumElements(), ratio);
   EXPECT_GT(p.contact_pairs.size(), 4u);
   fem::Solver solver(p.model);
   fem::State state = fem::State::Zero(p.model);
@@ -124,6 +307,10 @@ TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressF
   {
     SCOPED_TRACE("MTU volumes within 2 % of the source surfaces");
     MtuVolumesWithinTwoPercentOfTheSourceSurfaces(b);
+  }
+  {
+    SCOPED_TRACE("fusion zone and attachment areas");
+    FusionZoneAndAttachmentAreas(b);
   }
   {
     SCOPED_TRACE("no muscle node inside a bone");
@@ -152,8 +339,7 @@ TEST(ShoulderModelInput, BadInputNamesTheFile) {
     std::filesystem::copy(f.path(), d + "/surfaces/" + f.path().filename().string());
   std::filesystem::create_directories(d + "/wu");
   std::filesystem::copy(kModelDir + "/wu/Wu_Shoulder_Model_via_points.osim", d + "/wu/Wu_Shoulder_Model_via_points.osim");
-  std::filesystem::create_directories(d + "/das3");
-  std::filesystem::copy(kModelDir + "/das3/das4_v4.osim", d + "/das3/das4_v4.osim");
+  std::filesystem::copy(kModelDir + "/das3", d + "/das3");  // the .osim and the DAS3 bones
   try {
     meshing::ReadModelConfig(d + "/m.xml");
     ADD_FAILURE() << "no error";
