@@ -736,11 +736,16 @@ void WriteProblem(const Build& b, const std::string& dir, const std::string& bas
     x << "    <facet_set name=\"" << n << "\" nodes=\"" << JoinInts(corners) << "\"/>\n";
   }
   x << "  </mesh>\n  <element formulation=\"tet10\"/>\n  <materials>\n"
-    << "    <material name=\"muscle\" preset=\"muscle\" density=\"1.06e-9\"/>\n"
-    << "    <material name=\"tendon\" preset=\"tendon\" density=\"1.12e-9\"/>\n"
+    << "    <!-- Table 1's Ogden numbers read in the " << b.c.ogden_convention
+    << " convention (fem/MATERIALS.md) -->\n"
+    << "    <material name=\"muscle\" preset=\"muscle\" ogden_convention=\"" << b.c.ogden_convention
+    << "\" density=\"1.06e-9\"/>\n"
+    << "    <material name=\"tendon\" preset=\"tendon\" ogden_convention=\"" << b.c.ogden_convention
+    << "\" density=\"1.12e-9\"/>\n"
     << "    <!-- isotropic tendon (fusion zone): the tendon Ogden matrix of Table 1 without fibres -->\n"
     << "    <material name=\"tendon_isotropic\" density=\"1.12e-9\">\n"
-    << "      <ogden mu=\"0.1522 0.3846 0.376 -2e-3\" alpha=\"2 -2 4 -4\" convention=\"classic\"/>\n"
+    << "      <ogden mu=\"0.1522 0.3846 0.376 -2e-3\" alpha=\"2 -2 4 -4\" convention=\"" << b.c.ogden_convention
+    << "\"/>\n"
     << "      <volumetric K=\"520\" form=\"log\"/>\n    </material>\n  </materials>\n  <regions>\n";
   for (const auto& rn : b.mesh.region_names) {
     std::string mat = "muscle";

@@ -61,7 +61,7 @@ ModelConfig ReadModelConfig(const std::string& path) {
     x.Fail(root, "the root element must be <cosim_model>");
   x.CheckAttributes(root, {"version", "name"});
   if (x.Int(root, "version") != 1) x.Fail(root, "attribute 'version': only version 1");
-  x.CheckChildren(root, {"frame", "skeleton", "das3", "gaps", "bone", "muscle", "fusion", "resolution", "notice"});
+  x.CheckChildren(root, {"frame", "skeleton", "das3", "gaps", "materials", "bone", "muscle", "fusion", "resolution", "notice"});
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   ModelConfig c;
   c.source = path;
@@ -104,6 +104,12 @@ ModelConfig ReadModelConfig(const std::string& path) {
       bc.fit_scale = sc == "fit";
       c.das3_bones.push_back(bc);
     }
+  }
+  if (const XMLElement* m = root->FirstChildElement("materials")) {
+    x.CheckAttributes(m, {"ogden_convention"});
+    c.ogden_convention = x.Str(m, "ogden_convention", c.ogden_convention);
+    if (c.ogden_convention != "classic" && c.ogden_convention != "febio" && c.ogden_convention != "abaqus")
+      x.Fail(m, "attribute 'ogden_convention' must be classic, febio or abaqus, got '" + c.ogden_convention + "'");
   }
   if (const XMLElement* g = root->FirstChildElement("gaps")) {
     x.CheckAttributes(g, {"gap", "contact_distance"});

@@ -102,6 +102,9 @@ struct ModelConfig {
   std::vector<FusionConfig> fusions;
   std::vector<ResolutionConfig> resolutions;
   std::vector<std::string> notice;      // attribution lines written next to the outputs
+  // How the written model reads Table 1's Ogden numbers (<materials ogden_convention=>):
+  // classic | febio | abaqus (fem/MATERIALS.md, "Strong ellipticity").
+  std::string ogden_convention = "classic";
 
   const ResolutionConfig& Resolution(const std::string& name) const;  // throws std::invalid_argument
   const BoneConfig* Bone(const std::string& name) const;

@@ -25,6 +25,11 @@
   <!-- Muscle-bone and muscle-muscle gap at q_ref, and the distance within which a muscle surface
        counts as touching a bone (attachments, contact facets). -->
   <gaps gap="0.5" contact_distance="2.0"/>
+  <!-- Table 1 prints Ogden mu and alpha without naming the convention. Read classically, the tendon
+       and muscle matrices lose strong ellipticity beyond a uniaxial stretch of 1.356 along the fibre
+       (fem/MATERIALS.md); the FEBio reading (mu_classic = c_i / m_i) stays elliptic over 0.4-1.6,
+       which the rotator cuff tendons reach during a cycle. -->
+  <materials ogden_convention="febio"/>
 
   <bone name="scapula" body="scapula" file="surfaces/scapula_r.obj" units="mm"/>
   <bone name="humerus" body="humerus" file="surfaces/humerus_r.obj" units="mm"/>

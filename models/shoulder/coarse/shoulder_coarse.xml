@@ -34,11 +34,12 @@
   </mesh>
   <element formulation="tet10"/>
   <materials>
-    <material name="muscle" preset="muscle" density="1.06e-9"/>
-    <material name="tendon" preset="tendon" density="1.12e-9"/>
+    <!-- Table 1's Ogden numbers read in the febio convention (fem/MATERIALS.md) -->
+    <material name="muscle" preset="muscle" ogden_convention="febio" density="1.06e-9"/>
+    <material name="tendon" preset="tendon" ogden_convention="febio" density="1.12e-9"/>
     <!-- isotropic tendon (fusion zone): the tendon Ogden matrix of Table 1 without fibres -->
     <material name="tendon_isotropic" density="1.12e-9">
-      <ogden mu="0.1522 0.3846 0.376 -2e-3" alpha="2 -2 4 -4" convention="classic"/>
+      <ogden mu="0.1522 0.3846 0.376 -2e-3" alpha="2 -2 4 -4" convention="febio"/>
       <volumetric K="520" form="log"/>
     </material>
   </materials>
