@@ -113,7 +113,8 @@ class Parser {
       s->weights[x_.Str(w, "marker")] = v;
     }
     if (const XMLElement* sc = e->FirstChildElement("scale")) {
-      x_.CheckAttributes(sc, {"start", "end"});
+      x_.CheckAttributes(sc, {"start", "end", "markers"});
+      if (x_.Has(sc, "markers")) s->scale_markers = Resolve(base_, x_.Str(sc, "markers"));
       x_.CheckChildren(sc, {"measurement"});
       s->scale = true;
       s->scale_start = x_.Num(sc, "start");
@@ -149,7 +150,10 @@ class Parser {
   void ParseEmg(const XMLElement* e, EmgSpec* s) {
     x_.CheckAttributes(e, {"file", "mvc", "normalisation", "synthesize"});
     x_.CheckChildren(e, {"muscle", "activation"});
-    s->file = Resolve(base_, x_.Str(e, "file"));
+    s->synthesize = Lower(x_.Str(e, "synthesize", ""));
+    if (!s->synthesize.empty() && s->synthesize != "mulroy1996")
+      x_.Fail(e, "attribute 'synthesize': '" + s->synthesize + "' is not mulroy1996");
+    if (s->synthesize.empty() || x_.Has(e, "file")) s->file = Resolve(base_, x_.Str(e, "file"));
     for (const std::string& m : SplitList(x_.Str(e, "mvc", ""))) s->mvc.push_back(Resolve(base_, m));
     const std::string n = Lower(x_.Str(e, "normalisation", "mvc"));
     if (n == "mvc") s->normalisation = emg::Normalisation::kMvc;
@@ -158,9 +162,6 @@ class Parser {
     else x_.Fail(e, "attribute 'normalisation': '" + n + "' is not mvc, trial_peak or none");
     if (s->normalisation == emg::Normalisation::kMvc && s->mvc.empty() && Lower(x_.Str(e, "synthesize", "")).empty())
       x_.Fail(e, "normalisation mvc needs attribute 'mvc' (MVC recordings), or use trial_peak");
-    s->synthesize = Lower(x_.Str(e, "synthesize", ""));
-    if (!s->synthesize.empty() && s->synthesize != "mulroy1996")
-      x_.Fail(e, "attribute 'synthesize': '" + s->synthesize + "' is not mulroy1996");
     for (const XMLElement* m = e->FirstChildElement("muscle"); m; m = m->NextSiblingElement("muscle")) {
       x_.CheckAttributes(m, {"name", "regions", "channels", "type"});
       MuscleSpec ms;
@@ -247,15 +248,13 @@ class Parser {
   }
 
   void ParseOutput(const XMLElement* e, TrialOutputSpec* o) {
-    x_.CheckAttributes(e, {"every", "fields", "sections", "bundles", "checkpoint_every"});
+    x_.CheckAttributes(e, {"every", "fields", "sections", "bundles"});
     o->every = x_.Int(e, "every", o->every);
     if (o->every < 1) x_.Fail(e, "attribute 'every' must be >= 1");
     if (x_.Has(e, "fields")) o->fields = SplitList(x_.Str(e, "fields"));
     o->sections = x_.Int(e, "sections", o->sections);
     o->bundles = x_.Int(e, "bundles", o->bundles);
-    o->checkpoint_every = x_.Int(e, "checkpoint_every", o->checkpoint_every);
-    if (o->sections < 2 || o->bundles < 1 || o->checkpoint_every < 0)
-      x_.Fail(e, "need sections >= 2, bundles >= 1, checkpoint_every >= 0");
+    if (o->sections < 2 || o->bundles < 1) x_.Fail(e, "need sections >= 2, bundles >= 1");
   }
 
   const XmlSource& x_;

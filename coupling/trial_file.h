@@ -36,6 +36,7 @@ struct SkeletonSpec {
   bool strip_prefixes = true;            // "Subject:STER" -> "STER"
   bool scale = false;
   double scale_start = 0.0, scale_end = 0.0;  // static window of the trial [s]
+  std::string scale_markers;             // a separate static trial ("" = the trial itself)
   std::vector<multibody::Measurement> measurements;  // empty: per body, from its markers
   std::vector<ClusterSpec> clusters;
   std::vector<std::string> lock;         // coordinates held at their defaults in IK
@@ -92,7 +93,6 @@ struct TrialOutputSpec {
                                      "contact_pressure", "region"};
   int sections = 20;                     // cross-sections per line of action
   int bundles = 6;                       // fibre bundles (lines of action) per muscle
-  int checkpoint_every = 10;             // steps (0 = never)
 };
 
 struct TrialSpec {

@@ -101,16 +101,21 @@ PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg,
   PreparedSkeleton p;
   multibody::Model model = multibody::ReadModel(s.model, false);
   multibody::Model unscaled = model;
-  p.trial = multibody::LoadMarkerTrial(s.markers);
-  if (!s.rotate.isIdentity()) multibody::RotateTrial(p.trial, s.rotate);
-  for (std::string& n : p.trial.names) {
-    const auto it = s.rename.find(n);
-    if (it != s.rename.end()) n = it->second;
-  }
-  if (s.strip_prefixes) {
-    const int k = multibody::StripLabelPrefixes(p.trial, model);
-    if (k) p.notes.push_back(std::to_string(k) + " marker labels stripped of their prefix");
-  }
+  // A marker trial in model ground with model marker names.
+  auto load = [&](const std::string& path) {
+    mocap::MarkerTrajectories t = multibody::LoadMarkerTrial(path);
+    if (!s.rotate.isIdentity()) multibody::RotateTrial(t, s.rotate);
+    for (std::string& n : t.names) {
+      const auto it = s.rename.find(n);
+      if (it != s.rename.end()) n = it->second;
+    }
+    if (s.strip_prefixes) {
+      const int k = multibody::StripLabelPrefixes(t, model);
+      if (k) p.notes.push_back(path + ": " + std::to_string(k) + " marker labels stripped of their prefix");
+    }
+    return t;
+  };
+  p.trial = load(s.markers);
   multibody::IkOptions ik;
   ik.marker_weights = s.weights;
   ik.restrict_clamped_to_range = false;
@@ -120,7 +125,8 @@ PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg,
     so.start_time = s.scale_start;
     so.end_time = s.scale_end;
     so.ik = ik;
-    const multibody::ScaleResult sr = multibody::ScaleModel(model, p.trial, so);
+    const multibody::ScaleResult sr =
+        multibody::ScaleModel(model, s.scale_markers.empty() ? p.trial : load(s.scale_markers), so);
     model = sr.model;
     for (const multibody::MeasurementResult& m : sr.measurements)
       p.notes.push_back("scale '" + m.name + "': factor " + Fmt(m.factor, 4));
@@ -556,15 +562,21 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   const double t_cycle = cyc.start;
   const double t_pos = t_cycle - spec.cycle.positioning;
   std::vector<Excitation> u_held(u.size());
+  // Positioning: the excitation ramps from zero to its value at the cycle start
+  // while the bones move (a static FE step cannot take the full activation at
+  // once), from the activation dynamics' resting state.
+  const double t_pos_start = t_cycle - spec.cycle.positioning;
   for (size_t m = 0; m < u.size(); ++m) {
     const Excitation f = u[m];
-    u_held[m] = [f, t_cycle](double t) { return f(std::max(t, t_cycle)); };
-    // Start at the steady state of the excitation at the cycle start.
     const double u0 = std::clamp(f(t_cycle), 0.0, 1.0);
+    const double span = spec.cycle.positioning;
+    u_held[m] = [f, t_cycle, t_pos_start, span, u0](double t) {
+      return t >= t_cycle ? f(t) : u0 * std::clamp((t - t_pos_start) / span, 0.0, 1.0);
+    };
     if (std::holds_alternative<ThelenActivation>(acts[m].model))
-      acts[m].initial_state = std::max(u0, std::get<ThelenActivation>(acts[m].model).a_min);
+      acts[m].initial_state = std::get<ThelenActivation>(acts[m].model).a_min;
     else
-      acts[m].initial_state = u0;
+      acts[m].initial_state = 0.0;
   }
   std::vector<Excitation> u_used = u_held;
   // Bone poses with the reference body (thorax) put back where it is at q_ref:
@@ -598,12 +610,21 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   // frame, so every intermediate pose is one the skeleton can take (interpolating
   // each bone's pose on its own would move the bones relative to one another).
   const Eigen::VectorXd q_first = sk.skeleton->CoordinatesAt(t_cycle);
+  // The glenohumeral centre for the moments [FE frame, mm]: given, or the origin of
+  // the gh bone's body at q_ref (the Wu humerus frame sits at the joint centre).
+  Eigen::Vector3d gh_centre = spec.gh_centre;
+  if (!gh_centre.allFinite() && sk.X_GB_ref.count(spec.gh_bone)) {
+    const Eigen::Vector3d g = sk.X_GB_ref.at(spec.gh_bone).translation();
+    gh_centre = reg.X_GF.linear().transpose() * (g - reg.X_GF.translation()) / fem::kMetresPerMillimetre;
+    say("glenohumeral centre: origin of '" + spec.gh_bone + "' at q_ref, (" + Fmt(gh_centre(0), 6) + ", " +
+        Fmt(gh_centre(1), 6) + ", " + Fmt(gh_centre(2), 6) + ") mm in the FE frame");
+  }
   const std::vector<Eigen::Isometry3d> first = motion_at(t_cycle);
   for (size_t b = 0; b < first.size(); ++b) {
     const Eigen::AngleAxisd aa(first[b].linear());
     std::string gh;
-    if (spec.gh_centre.allFinite())
-      gh = ", moves the glenohumeral centre by " + Fmt((first[b] * spec.gh_centre - spec.gh_centre).norm(), 4) + " mm";
+    if (gh_centre.allFinite())
+      gh = ", moves the glenohumeral centre by " + Fmt((first[b] * gh_centre - gh_centre).norm(), 4) + " mm";
     say("bone '" + spec.bones[b].name + "' at the cycle start: rotation " + Fmt(aa.angle() * 180 / M_PI, 3) +
         " deg from q_ref" + gh);
   }
@@ -657,7 +678,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     fe.Write(s, step, fields, bone_surfaces());
     const double t = s.time;
     const std::vector<double>& a = loop.activation();
-    const Eigen::Vector3d gh = gh_bone >= 0 && spec.gh_centre.allFinite() ? Eigen::Vector3d(mot[gh_bone] * spec.gh_centre)
+    const Eigen::Vector3d gh = gh_bone >= 0 && gh_centre.allFinite() ? Eigen::Vector3d(mot[gh_bone] * gh_centre)
                                                                           : Eigen::Vector3d::Zero();
     for (size_t m = 0; m < muscles.size(); ++m) {
       const std::vector<Eigen::Vector3d> line = LineOfAction(mesh, lines[m], -1, s.u);

@@ -45,7 +45,6 @@ Registration ReadRegistration(const std::string& path);
 
 struct TrialRunOptions {
   std::string out_dir;
-  bool resume = false;           // continue from out_dir's checkpoint
   bool passive = false;          // activation held at zero (the passive twin of a run)
   // Isometric activation at a fixed pose instead of the cycle: the bones at
   // the cycle's first pose, every muscle's activation ramped to this value.

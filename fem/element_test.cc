@@ -134,6 +134,35 @@ TEST(ElementTest, FoldedTet10CornerIsReported) {
   EXPECT_EQ(out.status, ElementStatus::kInverted);
 }
 
+// The vertex Jacobian ratio: 1 for an undeformed straight Tet10, the uniform
+// stretch's det F (= J, exactly) under a homogeneous deformation, <= 0 for the
+// corner folded as above; with the vertex check off, that element is judged by
+// its quadrature points only, as FEBio does.
+TEST(ElementTest, VertexJacobianRatioAndQuadratureOnlyCheck) {
+  Fixture f = MakeElement(ElementType::kTet10, 1e3, 5);
+  for (auto& u : f.u) u.setZero();
+  ElementInput in;
+  in.type = f.type;
+  in.X = f.X.data();
+  in.u = f.u.data();
+  in.material = &f.mat;
+  EXPECT_NEAR(MinVertexJacobianRatio(in), 1.0, 1e-12);
+  for (size_t a = 0; a < f.u.size(); ++a) f.u[a] = Eigen::Vector3d(0.2 * f.X[a](0), -0.1 * f.X[a](1), 0.05 * f.X[a](2));
+  EXPECT_NEAR(MinVertexJacobianRatio(in), 1.2 * 0.9 * 1.05, 1e-12);
+  for (auto& u : f.u) u.setZero();
+  f.u[4] = f.X[0] + 0.1 * (f.X[1] - f.X[0]) - f.X[4];
+  EXPECT_LE(MinVertexJacobianRatio(in), 0.0);
+  in.vertex_check = false;
+  ElementOutput out;
+  ComputeElement(in, false, &out);
+  // The 4-point rule's points see a positive J here (checked directly).
+  ASSERT_GT(out.min_J, 0.0);
+  EXPECT_EQ(out.status, ElementStatus::kOk);
+  in.vertex_check = true;
+  ComputeElement(in, false, &out);
+  EXPECT_EQ(out.status, ElementStatus::kInverted);
+}
+
 // Homogeneous isochoric stretch lambda along the fiber of an active muscle
 // element: the active part of the fiber stress is the GWM law's T(Ca, lambda)
 // (Kirchhoff measure, J = 1), and the passive part is the fiber stress of the

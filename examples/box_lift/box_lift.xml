@@ -7,8 +7,7 @@
        build/cosim trial run examples/box_lift/box_lift.xml --out results/box_lift -->
 <cosim_trial version="1" name="box_lift">
   <model problem="../../models/shoulder/coarse/shoulder_coarse.xml"
-         frames="../../models/shoulder/coarse/frames.txt"
-         gh_centre="-161.389 -75.6715 1315.76" gh_bone="humerus"/>
+         frames="../../models/shoulder/coarse/frames.txt" gh_bone="humerus"/>
   <!-- Vicon lab: X posterior, Y right, Z up -> OpenSim ground X anterior, Y up, Z right. -->
   <skeleton model="../../models/shoulder/wu/Wu_Shoulder_Model_via_points.osim" markers="data/Vicon.c3d"
             rotate="-1 0 0  0 0 1  0 1 0" strip_prefixes="true" lowpass_hz="6">
@@ -35,6 +34,9 @@
     <activation muscle="all" model="thelen" tau_act="0.015" tau_deact="0.05"/>
   </emg>
   <cycle source="times" start="0.6" end="3.1" positioning="0.1"/>
-  <step dt="0.025" method="bfgs" predictor="extrapolate"/>
+  <!-- The coarse model's curved Tet10 elements start with small vertex Jacobians: inversion is
+       tested at the quadrature points (as FEBio and LS-DYNA do); the summary counts elements
+       folded at a vertex. -->
+  <step dt="0.025" method="bfgs" predictor="extrapolate" inversion_check="quadrature"/>
   <output every="2" sections="20" bundles="6"/>
 </cosim_trial>
