@@ -22,6 +22,23 @@ endif()
 
 option(COSIM_BUILD_TESTS "Build the test suite" ON)
 option(COSIM_BUILD_BENCH "Build the benchmarks" ON)
+# Sanitizers for every target (e.g. "address,undefined": the CI sanitizer job, build-asan/).
+set(COSIM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for all targets (empty: none)")
+# libFuzzer targets in fuzz/ (clang only; a separate build folder, see fuzz/README.md):
+# every library is then built with ASan + UBSan and libFuzzer's coverage instrumentation.
+option(COSIM_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang, ASan + UBSan)" OFF)
+if(COSIM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COSIM_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  set(COSIM_SANITIZE "address,undefined")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(COSIM_SANITIZE)
+  # No recovery: a UBSan report fails the test / stops the fuzzer like an ASan one.
+  add_compile_options(-fsanitize=${COSIM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${COSIM_SANITIZE})
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -78,6 +95,9 @@ function(cosim_add_module name dir)
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   file(GLOB hdrs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.h)
+  # Test helpers (*_test_util.h: need GoogleTest) and internal headers (*_internal.h: need
+  # the module's private dependencies, e.g. Simbody) are not part of the installed API.
+  list(FILTER hdrs EXCLUDE REGEX "(_test_util|_internal)\\.h$")
   install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cosim/${dir})
   if(COSIM_BUILD_TESTS AND tests)
     add_executable(${name}_tests ${tests})
@@ -139,7 +159,7 @@ if(_mbtype STREQUAL "INTERFACE_LIBRARY")
 else()
   target_include_directories(cosim_multibody PUBLIC ${urdfdom_INCLUDE_DIRS})
 endif()
-cosim_add_module(emg emg DEPS cosim_mocap Eigen3::Eigen)
+cosim_add_module(emg emg DEPS cosim_mocap Eigen3::Eigen tinyxml2::tinyxml2)
 cosim_add_module(experiments experiments DEPS cosim_fem cosim_fem_io cosim_emg tinyxml2::tinyxml2)
 # SUNDIALS is linked statically and before Simbody: libSimTKmath exports its own copy of
 # SUNDIALS 2.x N_Vector functions (bundled CPodes) that would otherwise interpose on
@@ -190,7 +210,7 @@ if(COSIM_BUILD_TESTS AND COSIM_HAVE_PETSC)
     foreach(np 2 4)
       add_test(NAME mpi.Np${np}EqualsSerial
         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/mpi_equals_serial.sh
-                $<TARGET_FILE:cosim> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-mpi-${np} ${np})
+                $<TARGET_FILE:cosim> ${CMAKE_CURRENT_SOURCE_DIR} tmp ${np})
       set_tests_properties(mpi.Np${np}EqualsSerial PROPERTIES TIMEOUT 600 PROCESSORS ${np})
     endforeach()
   endif()
@@ -216,6 +236,10 @@ if(COSIM_BUILD_BENCH)
     endif()
     set_target_properties(${bn} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   endforeach()
+endif()
+
+if(COSIM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Installed package: find_package(cosim) then link cosim::fem etc.

@@ -4,8 +4,6 @@
 //                     --out envelopes.sto --plot envelopes.svg
 //   cosim emg channels --input file.c3d
 //   cosim emg cycles --input file.c3d --torque TORQUE [--threshold 0.5]
-#include <tinyxml2.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +17,7 @@
 #include "cli/commands.h"
 #include "emg/analog_io.h"
 #include "emg/cycles.h"
+#include "emg/emg_job.h"
 #include "emg/pipeline.h"
 #include "emg/svg_plot.h"
 
@@ -65,26 +64,6 @@ emg.xml:
   Relative paths are relative to the XML file. band_low / band_high override the preset.
 )";
 
-std::vector<std::string> SplitList(const std::string& s, char sep = ',') {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream in(s);
-  while (std::getline(in, cur, sep))
-    if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
-double ParseNumber(const std::string& s, const std::string& what) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument("");
-    return v;
-  } catch (const std::exception&) {
-    throw std::invalid_argument(what + ": '" + s + "' is not a number");
-  }
-}
-
 // --flag value pairs; bare flags get "1". Repeated flags accumulate.
 std::multimap<std::string, std::string> ParseFlags(const Args& args, size_t first,
                                                    const std::vector<std::string>& bare) {
@@ -109,32 +88,11 @@ std::string Get(const std::multimap<std::string, std::string>& f, const std::str
   return it == f.end() ? def : it->second;
 }
 
-struct Job {
-  std::string input;
-  std::vector<std::string> mvc_files;
-  std::vector<emg::ChannelSpec> channels;
-  emg::ProcessOptions options;
-  bool normalise_given = false;
-  double out_rate_hz = 0.0;
-  std::string out_sto = "envelopes.sto";
-  std::string out_svg;
-};
+using emg::ParseJobNumber;
+using emg::SplitList;
 
-emg::Normalisation ParseNormalisation(const std::string& s) {
-  if (s == "mvc") return emg::Normalisation::kMvc;
-  if (s == "trial-peak" || s == "peak") return emg::Normalisation::kTrialPeak;
-  if (s == "none") return emg::Normalisation::kNone;
-  throw std::invalid_argument("normalisation '" + s + "' (expected mvc, trial-peak or none)");
-}
-
-emg::NyquistPolicy ParseNyquist(const std::string& s) {
-  if (s == "error") return emg::NyquistPolicy::kError;
-  if (s == "highpass" || s == "high-pass") return emg::NyquistPolicy::kHighPassOnly;
-  throw std::invalid_argument("nyquist policy '" + s + "' (expected error or highpass)");
-}
-
-Job JobFromFlags(const std::multimap<std::string, std::string>& f) {
-  Job j;
+emg::EmgJob JobFromFlags(const std::multimap<std::string, std::string>& f) {
+  emg::EmgJob j;
   j.input = Get(f, "input");
   if (j.input.empty()) throw std::invalid_argument("missing --input FILE (or --config emg.xml)");
   const auto names = SplitList(Get(f, "channels"));
@@ -154,93 +112,34 @@ Job JobFromFlags(const std::multimap<std::string, std::string>& f) {
   if (j.channels.empty()) throw std::invalid_argument("no channels: give --channels A,B or --combine NAME=A+B");
   j.mvc_files = SplitList(Get(f, "mvc"));
   if (f.count("normalise")) {
-    j.options.normalisation = ParseNormalisation(Get(f, "normalise"));
+    j.options.normalisation = emg::ParseNormalisation(Get(f, "normalise"));
     j.normalise_given = true;
   }
   if (f.count("band")) {
     const auto b = SplitList(Get(f, "band"));
     if (b.size() != 2) throw std::invalid_argument("--band LOW,HIGH needs two numbers");
-    j.options.band_low_hz = ParseNumber(b[0], "--band");
-    j.options.band_high_hz = ParseNumber(b[1], "--band");
+    j.options.band_low_hz = ParseJobNumber(b[0], "--band");
+    j.options.band_high_hz = ParseJobNumber(b[1], "--band");
   }
-  if (f.count("envelope")) j.options.envelope_cutoff_hz = ParseNumber(Get(f, "envelope"), "--envelope");
-  if (f.count("mvc-window")) j.options.mvc_window_s = ParseNumber(Get(f, "mvc-window"), "--mvc-window");
-  if (f.count("nyquist")) j.options.nyquist = ParseNyquist(Get(f, "nyquist"));
-  if (f.count("out-rate")) j.out_rate_hz = ParseNumber(Get(f, "out-rate"), "--out-rate");
+  if (f.count("envelope")) j.options.envelope_cutoff_hz = ParseJobNumber(Get(f, "envelope"), "--envelope");
+  if (f.count("mvc-window")) j.options.mvc_window_s = ParseJobNumber(Get(f, "mvc-window"), "--mvc-window");
+  if (f.count("nyquist")) j.options.nyquist = emg::ParseNyquist(Get(f, "nyquist"));
+  if (f.count("out-rate")) j.out_rate_hz = ParseJobNumber(Get(f, "out-rate"), "--out-rate");
   j.out_sto = Get(f, "out", j.out_sto);
   j.out_svg = Get(f, "plot");
   return j;
 }
 
-Job JobFromXml(const std::string& path) {
-  tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS)
-    throw std::invalid_argument(path + ": " + (doc.ErrorStr() ? doc.ErrorStr() : "cannot read XML"));
-  const tinyxml2::XMLElement* root = doc.RootElement();
-  if (!root || std::string(root->Name()) != "emg")
-    throw std::invalid_argument(path + ": the root element must be <emg>");
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  auto resolve = [&](const char* p) {
-    std::filesystem::path q(p);
-    return (q.is_absolute() ? q : dir / q).string();
-  };
-  auto where = [&](const tinyxml2::XMLElement* e) {
-    return path + ":" + std::to_string(e->GetLineNum()) + ": <" + e->Name() + ">";
-  };
-  auto attr = [&](const tinyxml2::XMLElement* e, const char* name) -> std::string {
-    const char* v = e->Attribute(name);
-    if (!v) throw std::invalid_argument(where(e) + ": missing attribute '" + name + "'");
-    return v;
-  };
-  Job j;
-  for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
-    const std::string tag = e->Name();
-    try {
-      if (tag == "input") {
-        j.input = resolve(attr(e, "file").c_str());
-      } else if (tag == "mvc") {
-        j.mvc_files.push_back(resolve(attr(e, "file").c_str()));
-      } else if (tag == "channel") {
-        emg::ChannelSpec c;
-        c.output = attr(e, "name");
-        c.sources = SplitList(e->Attribute("sources") ? e->Attribute("sources") : c.output.c_str());
-        c.type = emg::ParseChannelType(e->Attribute("type") ? e->Attribute("type") : "surface");
-        j.channels.push_back(c);
-      } else if (tag == "options") {
-        for (const auto* a = e->FirstAttribute(); a; a = a->Next()) {
-          const std::string k = a->Name(), v = a->Value();
-          if (k == "normalise") { j.options.normalisation = ParseNormalisation(v); j.normalise_given = true; }
-          else if (k == "nyquist") j.options.nyquist = ParseNyquist(v);
-          else if (k == "band_low") j.options.band_low_hz = ParseNumber(v, k);
-          else if (k == "band_high") j.options.band_high_hz = ParseNumber(v, k);
-          else if (k == "envelope") j.options.envelope_cutoff_hz = ParseNumber(v, k);
-          else if (k == "mvc_window") j.options.mvc_window_s = ParseNumber(v, k);
-          else if (k == "out_rate") j.out_rate_hz = ParseNumber(v, k);
-          else throw std::invalid_argument("unknown attribute '" + k + "'");
-        }
-      } else if (tag == "output") {
-        if (e->Attribute("sto")) j.out_sto = resolve(e->Attribute("sto"));
-        if (e->Attribute("svg")) j.out_svg = resolve(e->Attribute("svg"));
-      } else {
-        throw std::invalid_argument("unknown element (expected input, mvc, channel, options, output)");
-      }
-    } catch (const std::invalid_argument& ex) {
-      const std::string m = ex.what();
-      if (m.rfind(path, 0) == 0) throw;
-      throw std::invalid_argument(where(e) + ": " + m);
-    }
-  }
-  if (j.input.empty()) throw std::invalid_argument(path + ": no <input file=.../>");
-  if (j.channels.empty()) throw std::invalid_argument(path + ": no <channel .../>");
-  return j;
-}
-
-int RunProcess(Job j) {
+int RunProcess(emg::EmgJob j) {
   if (!j.normalise_given)
     j.options.normalisation = j.mvc_files.empty() ? emg::Normalisation::kNone : emg::Normalisation::kMvc;
   const mocap::AnalogData trial = emg::ReadAnalogFile(j.input);
+  PrintWarnings("emg", trial.warnings);
   std::vector<mocap::AnalogData> mvc;
-  for (const auto& f : j.mvc_files) mvc.push_back(emg::ReadAnalogFile(f));
+  for (const auto& f : j.mvc_files) {
+    mvc.push_back(emg::ReadAnalogFile(f));
+    PrintWarnings("emg", mvc.back().warnings);
+  }
   emg::EnvelopeSet env = emg::ProcessEmg(trial, j.input, j.channels, mvc, j.mvc_files, j.options);
 
   if (j.out_rate_hz > 0) {  // resample onto a uniform grid inside the record
@@ -276,11 +175,11 @@ int RunProcess(Job j) {
   for (const auto& c : j.channels) {
     const auto p = emg::OptionsFor(c.type, j.options);
     const bool hp_only = p.band_high_hz >= trial.rate_hz / 2;
+    char upper[32] = "";
+    if (!hp_only) std::snprintf(upper, sizeof(upper), "-%d", static_cast<int>(p.band_high_hz));
     std::printf("  %-16s %-10s sources %s; %s %g%s Hz, envelope %g Hz\n", c.output.c_str(),
                 emg::ToString(c.type).c_str(), emg::JoinNames(c.sources).c_str(),
-                hp_only ? "high-pass" : "band-pass", p.band_low_hz,
-                hp_only ? "" : ("-" + std::to_string(static_cast<int>(p.band_high_hz))).c_str(),
-                p.envelope_cutoff_hz);
+                hp_only ? "high-pass" : "band-pass", p.band_low_hz, upper, p.envelope_cutoff_hz);
   }
   for (size_t s = 0; s < env.source_names.size(); ++s)
     std::printf("  normaliser %-12s %.6g\n", env.source_names[s].c_str(), env.source_normalisers[s]);
@@ -292,6 +191,7 @@ int RunChannels(const std::multimap<std::string, std::string>& f) {
   const std::string in = Get(f, "input");
   if (in.empty()) throw std::invalid_argument("missing --input FILE");
   const auto d = emg::ReadAnalogFile(in);
+  PrintWarnings("emg", d.warnings);
   std::printf("%s: %d analog channels at %g Hz, start %g s, %zu samples\n", in.c_str(), d.NumChannels(),
               d.rate_hz, d.start_time_s, d.samples.empty() ? size_t{0} : d.samples[0].size());
   for (int i = 0; i < d.NumChannels(); ++i)
@@ -303,15 +203,16 @@ int RunCycles(const std::multimap<std::string, std::string>& f) {
   const std::string in = Get(f, "input"), ch = Get(f, "torque");
   if (in.empty() || ch.empty()) throw std::invalid_argument("need --input FILE and --torque CHANNEL");
   const auto d = emg::ReadAnalogFile(in);
+  PrintWarnings("emg", d.warnings);
   const int i = d.ChannelIndex(ch);
   if (i < 0)
     throw std::invalid_argument("torque channel '" + ch + "' not found in " + in +
                                 "; available channels: " + emg::JoinNames(d.names));
   emg::CycleOptions o;
-  if (f.count("threshold")) o.on_threshold_nm = ParseNumber(Get(f, "threshold"), "--threshold");
-  if (f.count("off-threshold")) o.off_threshold_nm = ParseNumber(Get(f, "off-threshold"), "--off-threshold");
-  if (f.count("min-push")) o.min_push_s = ParseNumber(Get(f, "min-push"), "--min-push");
-  if (f.count("min-recovery")) o.min_recovery_s = ParseNumber(Get(f, "min-recovery"), "--min-recovery");
+  if (f.count("threshold")) o.on_threshold_nm = ParseJobNumber(Get(f, "threshold"), "--threshold");
+  if (f.count("off-threshold")) o.off_threshold_nm = ParseJobNumber(Get(f, "off-threshold"), "--off-threshold");
+  if (f.count("min-push")) o.min_push_s = ParseJobNumber(Get(f, "min-push"), "--min-push");
+  if (f.count("min-recovery")) o.min_recovery_s = ParseJobNumber(Get(f, "min-recovery"), "--min-recovery");
   o.use_absolute = f.count("absolute") > 0;
   std::vector<double> t(d.samples[i].size());
   for (size_t k = 0; k < t.size(); ++k) t[k] = d.start_time_s + static_cast<double>(k) / d.rate_hz;
@@ -329,14 +230,14 @@ int RunCycles(const std::multimap<std::string, std::string>& f) {
 }  // namespace
 
 int RunEmg(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+  if (args.empty() || args[0] == "help" || WantsHelp(args)) {
     std::printf("%s", kUsage);
     return args.empty() ? 2 : 0;
   }
   const std::string sub = args[0];
   if (sub == "process") {
     const auto f = ParseFlags(args, 1, {});
-    if (f.count("config")) return RunProcess(JobFromXml(Get(f, "config")));
+    if (f.count("config")) return RunProcess(emg::ReadEmgJob(Get(f, "config")));
     return RunProcess(JobFromFlags(f));
   }
   if (sub == "channels") return RunChannels(ParseFlags(args, 1, {}));

@@ -298,7 +298,7 @@ int Transverse(const Options& o, const experiments::ExperimentFile& file) {
 }  // namespace
 
 int ExperimentCommand(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+  if (args.empty() || WantsHelp(args)) {
     std::printf("%s", kUsage);
     return args.empty() ? 2 : 0;
   }

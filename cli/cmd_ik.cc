@@ -49,6 +49,10 @@ void WriteErrorsCsv(const std::string& path, const multibody::IkResult& r) {
 }  // namespace
 
 int IkCommand(const Args& args) {
+  if (WantsHelp(args)) {
+    std::printf("%s", kIkUsage);
+    return 0;
+  }
   std::string model_path, markers_path, out_path, setup_path, errors_path;
   multibody::IkOptions opt;
   bool have_start = false, have_end = false, have_acc = false;
@@ -62,10 +66,7 @@ int IkCommand(const Args& args) {
       if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
       return args[++i];
     };
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kIkUsage);
-      return 0;
-    } else if (a == "--model") model_path = value();
+    if (a == "--model") model_path = value();
     else if (a == "--markers") markers_path = value();
     else if (a == "--out") out_path = value();
     else if (a == "--setup") setup_path = value();
@@ -105,6 +106,7 @@ int IkCommand(const Args& args) {
 
   multibody::SkeletonSystem sys(multibody::ReadModel(model_path));
   mocap::MarkerTrajectories trial = multibody::LoadMarkerTrial(markers_path);
+  PrintWarnings("ik", trial.warnings);
   trial_opt.Apply(&trial);
   multibody::StripLabelPrefixes(trial, sys.model());
   const auto common = multibody::CommonMarkers(trial, sys.model());

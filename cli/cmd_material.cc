@@ -67,7 +67,7 @@ std::vector<std::pair<double, double>> BadRanges(const fem::EllipticityScan& s) 
 }  // namespace
 
 int MaterialCommand(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+  if (args.empty() || WantsHelp(args)) {
     std::printf("%s", kMaterialUsage);
     return args.empty() ? 2 : 0;
   }
@@ -96,10 +96,7 @@ int MaterialCommand(const Args& args) {
       else if (a == "--activation") activation = Number(a, value());
       else if (a == "--samples") samples = static_cast<int>(Number(a, value()));
       else if (a == "--csv") csv = value();
-      else if (a == "--help" || a == "-h") {
-        std::printf("%s", kMaterialUsage);
-        return 0;
-      } else throw std::invalid_argument("unknown option '" + a + "'");
+      else throw std::invalid_argument("unknown option '" + a + "'");
     }
     if (preset.empty() == problem.empty()) throw std::invalid_argument("give exactly one of --preset and --problem");
     if (!problem.empty() && have_reading)

@@ -40,7 +40,7 @@ landmark and what is wrong), 2 usage error.
 }  // namespace
 
 int ModelCommand(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+  if (args.empty() || WantsHelp(args)) {
     std::printf("%s", kModelUsage);
     return args.empty() ? 2 : 0;
   }
@@ -62,10 +62,7 @@ int ModelCommand(const Args& args) {
       else if (a == "--resolution") opt.resolution = value("--resolution");
       else if (a == "--no-render") opt.render = false;
       else if (a == "--quiet") quiet = true;
-      else if (a == "--help" || a == "-h") {
-        std::printf("%s", kModelUsage);
-        return 0;
-      } else if (!a.empty() && a[0] == '-') {
+      else if (!a.empty() && a[0] == '-') {
         std::fprintf(stderr, "cosim model build: unknown option '%s'\n", a.c_str());
         return 2;
       } else if (model.empty()) model = a;

@@ -36,6 +36,10 @@ void Usage(std::FILE* to) {
 }  // namespace
 
 int RunRun(const Args& args) {
+  if (WantsHelp(args)) {
+    Usage(stdout);
+    return 0;
+  }
   std::string input, out;
   fem::io::RunOptions opt;
   Args solver_flags;  // (flag, value) pairs, applied over the file's options
@@ -50,10 +54,7 @@ int RunRun(const Args& args) {
       solver_flags.push_back(args[++i]);
       continue;
     }
-    if (a == "--help" || a == "-h") {
-      Usage(stdout);
-      return 0;
-    } else if (a == "--out" && i + 1 < args.size()) {
+    if (a == "--out" && i + 1 < args.size()) {
       out = args[++i];
     } else if (a == "--threads" && i + 1 < args.size()) {
       char* end = nullptr;

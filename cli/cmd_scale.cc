@@ -62,6 +62,10 @@ multibody::Measurement ParseMeasure(const std::string& v) {
 }  // namespace
 
 int ScaleCommand(const Args& args) {
+  if (WantsHelp(args)) {
+    std::printf("%s", kScaleUsage);
+    return 0;
+  }
   std::string model_path, static_path, out_path, setup_path, report_path;
   std::vector<multibody::Measurement> measures;
   TrialOptions trial_opt;
@@ -73,10 +77,7 @@ int ScaleCommand(const Args& args) {
       if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
       return args[++i];
     };
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kScaleUsage);
-      return 0;
-    } else if (a == "--model") model_path = value();
+    if (a == "--model") model_path = value();
     else if (a == "--static") static_path = value();
     else if (a == "--out") out_path = value();
     else if (a == "--setup") setup_path = value();
@@ -103,6 +104,7 @@ int ScaleCommand(const Args& args) {
   if (no_place) opt.place_markers = false;
   const multibody::Model model = multibody::ReadModel(model_path);
   mocap::MarkerTrajectories trial = multibody::LoadMarkerTrial(static_path);
+  PrintWarnings("scale", trial.warnings);
   trial_opt.Apply(&trial);
   multibody::StripLabelPrefixes(trial, model);
   const multibody::ScaleResult r = multibody::ScaleModel(model, trial, opt);

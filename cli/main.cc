@@ -17,6 +17,7 @@ int ScaleCommand(const Args&);  // cli/cmd_scale.cc
 int ExperimentCommand(const Args&);  // cli/cmd_experiment.cc
 int MaterialCommand(const Args&);    // cli/cmd_material.cc
 int ModelCommand(const Args&);       // cli/cmd_model.cc
+int MocapCommand(const Args&);       // cli/cmd_mocap.cc
 }  // namespace cosim::cli
 
 namespace {
@@ -31,8 +32,10 @@ const Command kCommands[] = {
     {"experiment", "simple-muscle experiments: force-length, transverse, calibrate", cosim::cli::ExperimentCommand},
     {"material", "material checks: strong ellipticity along standard paths", cosim::cli::MaterialCommand},
     {"model", "build an FE model from segmented surfaces and a skeleton", cosim::cli::ModelCommand},
-    {"version", "print the version", [](const cosim::cli::Args&) {
-       std::printf("cosim 0.1.0\n");
+    {"mocap", "motion and analog files: what a C3D/TRC/MOT/STO/CSV holds, and its quirks", cosim::cli::MocapCommand},
+    {"version", "print the version", [](const cosim::cli::Args& args) {
+       if (cosim::cli::WantsHelp(args)) std::printf("usage: cosim version\n");
+       else std::printf("cosim 0.1.0\n");
        return 0;
      }},
 };

@@ -1,12 +1,14 @@
 #include "emg/analog_io.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <limits>
+
+#include <gtest/gtest.h>
 
 #include "emg/svg_plot.h"
 #include "mocap/sto.h"
+#include "tests/cli_test_util.h"
 
 namespace cosim::emg {
 namespace {
@@ -50,7 +52,8 @@ TEST(AnalogCsvTest, EnvelopesRoundTripThroughSto) {
   e.values = {{0.1, 0.2, 0.3}, {0.0, 0.5, 1.0}};
   e.source_names = {"EMG 1"};
   e.source_normalisers = {0.125};
-  const auto path = (std::filesystem::path(COSIM_BINARY_DIR) / "emg_envelopes_roundtrip.sto").string();
+  const test::ScratchDir scratch;
+  const auto path = scratch / "emg_envelopes_roundtrip.sto";
   WriteEnvelopesSto(path, e, "test envelopes a=b");
   const auto t = mocap::ReadSto(path);
   ASSERT_EQ(t.labels, e.names);
@@ -67,7 +70,8 @@ TEST(AnalogFileTest, ReadsStoAndCsvByExtensionAndRejectsOthers) {
   t.time = {0.0, 0.0005, 0.001, 0.0015};
   t.data.resize(4, 2);
   t.data << 1, 2, 3, 4, 5, 6, 7, 8;
-  const auto dir = std::filesystem::path(COSIM_BINARY_DIR);
+  const test::ScratchDir scratch;
+  const auto dir = std::filesystem::path(scratch.path());
   const auto sto = (dir / "emg_analog_in.sto").string();
   mocap::WriteSto(sto, t);
   const auto d = ReadAnalogFile(sto);
@@ -95,6 +99,26 @@ TEST(SvgPlotTest, HasAxesLabelsAndLegend) {
   EXPECT_NE(svg.find("infra&lt;spinatus&gt;"), std::string::npos);
   EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 10, true);
   EXPECT_THROW(SvgLinePlot({{"x", {0, 1}, {0}}}, o), std::invalid_argument);
+}
+
+// Non-finite points are gaps in the plot, never numbers in the file; an unwritable plot is an
+// error naming the path, and nothing is left behind.
+TEST(SvgPlotTest, NonFinitePointsAreNeverWrittenAndUnwritablePathsFail) {
+  const test::ScratchDir scratch;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  WriteSvgLinePlot(scratch / "p.svg", {{"a", {0, 1, 2, 3}, {0, nan, inf, 1}}, {"b", {nan, nan}, {nan, nan}}}, {});
+  const std::string svg = test::Slurp(scratch / "p.svg");
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  for (const char* bad : {"nan", "NaN", "inf"}) EXPECT_EQ(svg.find(bad), std::string::npos) << bad;
+  std::ofstream(scratch / "file") << "x";
+  try {
+    WriteSvgLinePlot(scratch / "file/p.svg", {{"a", {0, 1}, {0, 1}}}, {});
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("file/p.svg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Not a directory"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(scratch.path()), std::filesystem::directory_iterator()), 2);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mocap/file_output.h"
+
 namespace cosim::emg {
 namespace {
 
@@ -131,10 +133,7 @@ std::string SvgLinePlot(const std::vector<PlotSeries>& series, const PlotOptions
 void WriteSvgLinePlot(const std::string& path, const std::vector<PlotSeries>& series,
                       const PlotOptions& options) {
   const std::string text = SvgLinePlot(series, options);
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot write the plot");
-  f << text;
-  if (!f) throw std::runtime_error(path + ": write failed");
+  mocap::WriteFileAtomically(path, "SVG", [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace cosim::emg

@@ -8,13 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 namespace cosim::experiments {
 namespace {
 
 std::string Example(const std::string& rel) { return std::string(COSIM_SOURCE_DIR) + "/examples/" + rel; }
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/" + name;
+std::string WriteTemp(const cosim::test::ScratchDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir / name;
   std::ofstream(path) << text;
   return path;
 }
@@ -59,6 +61,7 @@ TEST(ExperimentFile, ShippedExamplesParse) {
 }
 
 TEST(ExperimentFile, BadFilesNameTheFileAndLine) {
+  const cosim::test::ScratchDir scratch;
   struct Case {
     const char* text;
     const char* expect;  // part of the message, after "FILE:LINE: "
@@ -90,13 +93,13 @@ TEST(ExperimentFile, BadFilesNameTheFileAndLine) {
   };
   int k = 0;
   for (const Case& c : cases) {
-    const std::string path = WriteTemp("bad_experiment_" + std::to_string(k++) + ".xml", c.text);
+    const std::string path = WriteTemp(scratch, "bad_experiment_" + std::to_string(k++) + ".xml", c.text);
     const std::string msg = ErrorOf(path);
     EXPECT_NE(msg.find(c.expect), std::string::npos) << msg;
     if (c.line > 0) EXPECT_EQ(msg.rfind(path + ":" + std::to_string(c.line) + ":", 0), 0u) << msg;
     else EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << msg;
   }
-  EXPECT_NE(ErrorOf(std::string(COSIM_BINARY_DIR) + "/no_such_experiment.xml").find("cannot read"),
+  EXPECT_NE(ErrorOf(scratch / "no_such_experiment.xml").find("cannot read"),
             std::string::npos);
 }
 

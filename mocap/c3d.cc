@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "mocap/c3d_binary.h"
+#include "mocap/text_util.h"
 
 namespace cosim::mocap {
 namespace {
@@ -88,116 +89,187 @@ class Bytes {
 
 std::string ParamName(const C3dParameter& p) { return p.group + ":" + p.name; }
 
-// Parses the parameter section starting at byte `start` with `num_blocks` blocks.
-std::vector<C3dParameter> ParseParameters(const Bytes& b, std::size_t start, std::size_t num_blocks) {
-  // The section may not extend past the file; a block count beyond it is tolerated only if
-  // the parameters themselves stay inside the file (every read below is bounds-checked).
-  const std::size_t end = std::min(b.size(), start + num_blocks * kBlock);
+// The parameter section as read: the parameters, and where a broken parameter chain was
+// cut (see ParseParameters).
+struct ParameterSection {
+  std::vector<C3dParameter> parameters;
+  std::size_t broken_at = 0;  // byte offset of the item that could not be read; 0 = intact
+  std::string broken_what;    // why
+};
+
+// Parses the parameter section starting at byte `start`, declared `num_blocks` blocks long.
+// `hard_end` is the first byte that cannot belong to it (the data section start when that
+// lies after the parameters, else the end of the file).
+//
+// Quirks read with a warning (in `warnings`):
+//  - an item that starts inside the declared section but whose data runs past it (writers
+//    that miscount the block count); the chain may then continue past the declared end, up
+//    to hard_end;
+//  - a character parameter (labels, units, descriptions) whose declared size runs past
+//    hard_end: the whole strings before hard_end are kept and the section ends there;
+//  - a broken chain (invalid type, an offset pointing backwards or inside the previous
+//    item, an item past hard_end) after at least one parameter: the parameters before it are
+//    kept and `broken_at` says where it broke; ParseC3d refuses the file if what was lost is
+//    needed to interpret the data.
+ParameterSection ParseParameters(const Bytes& b, std::size_t start, std::size_t num_blocks, std::size_t hard_end,
+                                 std::vector<std::string>* warnings) {
+  const std::size_t declared_end = std::min(b.size(), start + num_blocks * kBlock);
+  hard_end = std::max(std::min(hard_end, b.size()), declared_end);
+  std::size_t end = declared_end;  // grows to hard_end once an item runs past declared_end
+  auto overrun = [&](std::size_t item_end, const std::string& name) {
+    if (item_end <= end) return;
+    if (end == declared_end)
+      warnings->push_back("C3D " + b.source() + ": the parameter section is declared " + std::to_string(num_blocks) +
+                          " blocks long (to byte " + std::to_string(declared_end) + ") but parameter " + name +
+                          " ends at byte " + std::to_string(item_end) + "; reading parameters up to byte " +
+                          std::to_string(hard_end) + " (" +
+                          (hard_end < b.size() ? "the data section start" : "the end of the file") + ")");
+    end = hard_end;
+  };
   std::map<int, std::string> groups;
   struct Pending {
     C3dParameter p;
     int group_id;
-    std::size_t offset;
   };
   std::vector<Pending> params;
+  ParameterSection out;
   // Zero-length strings and overlapping chains could otherwise make a small section decode
   // into huge arrays: cap the total number of decoded elements by the section size.
-  std::size_t budget = 4 * (end > start ? end - start : 0) + 65536;
+  std::size_t budget = 4 * (hard_end > start ? hard_end - start : 0) + 65536;
   auto spend = [&](std::size_t n, std::size_t at, const std::string& name) {
     if (n > budget) b.FailAt(at, "parameter " + name + " has too many elements for the parameter section");
     budget -= n;
   };
+  bool truncated = false;  // a character parameter was cut at hard_end: nothing follows
   std::size_t pos = start + 4;
-  while (pos + 2 <= end) {
+  while (!truncated && pos + 2 <= end) {
     const int name_len_signed = b.I8(pos, "parameter name length");
     const int group_id = b.I8(pos + 1, "parameter group id");
     if (name_len_signed == 0 || group_id == 0) break;  // end of section
-    const std::size_t name_len = static_cast<std::size_t>(std::abs(name_len_signed));
-    b.Need(pos + 2, name_len + 2, "parameter name");
-    std::string name(reinterpret_cast<const char*>(b.Ptr(pos + 2)), name_len);
-    const std::size_t off_pos = pos + 2 + name_len;
-    const int next_offset = b.I16(off_pos, "offset to next parameter");
-    if (off_pos + 2 > end) b.FailAt(off_pos, "parameter " + name + " extends past the parameter section");
-    std::size_t q = off_pos + 2;
-    std::size_t item_end = q;
-    if (group_id < 0) {
-      const std::size_t desc_len = b.U8(q, "group description length");
-      b.Need(q + 1, desc_len, "group description");
-      groups[-group_id] = Upper(Trim(name));
-      item_end = q + 1 + desc_len;
-    } else {
-      Pending pend;
-      pend.group_id = group_id;
-      pend.offset = pos;
-      C3dParameter& p = pend.p;
-      p.name = Upper(Trim(name));
-      p.locked = name_len_signed < 0;
-      p.type = b.I8(q, "parameter type");
-      if (p.type != -1 && p.type != 1 && p.type != 2 && p.type != 4)
-        b.FailAt(q, "parameter " + p.name + " has invalid type " + std::to_string(p.type) +
-                        " (expected -1, 1, 2 or 4)");
-      const std::size_t ndims = b.U8(q + 1, "parameter dimension count");
-      b.Need(q + 2, ndims, "parameter dimensions");
-      std::size_t count = 1;
-      const std::size_t elem = static_cast<std::size_t>(std::abs(p.type));
-      for (std::size_t d = 0; d < ndims; ++d) {
-        const int dim = b.Ptr(q + 2)[d];
-        p.dims.push_back(dim);
-        count *= static_cast<std::size_t>(dim);
-        if (count * elem > b.size()) b.FailAt(q + 2 + d, "parameter " + p.name + " dimensions exceed the file size");
-      }
-      std::size_t data_pos = q + 2 + ndims;
-      const std::size_t nbytes = count * elem;
-      spend(count, q + 2, p.name);
-      b.Need(data_pos, nbytes, "data of parameter " + p.name);
-      if (data_pos + nbytes > end)
-        b.FailAt(data_pos, "data of parameter " + p.name + " extends past the parameter section");
-      if (p.type == -1) {
-        const char* c = reinterpret_cast<const char*>(b.Ptr(data_pos));
-        if (ndims <= 1) {
-          p.strings.push_back(TrimRight(std::string(c, nbytes)));
-        } else {
-          const std::size_t len = static_cast<std::size_t>(p.dims[0]);
-          std::size_t n = 1;  // number of strings = product of dims[1..]
-          for (std::size_t d = 1; d < ndims; ++d) {
-            n *= static_cast<std::size_t>(p.dims[d]);
-            if (n > b.size()) b.FailAt(q + 2, "parameter " + p.name + " has too many strings");
-          }
-          spend(n, q + 2, p.name);
-          for (std::size_t i = 0; i < n; ++i)
-            p.strings.push_back(len == 0 ? std::string() : TrimRight(std::string(c + i * len, len)));
-        }
-      } else if (p.type == 1) {
-        for (std::size_t i = 0; i < count; ++i) p.ints.push_back(b.Ptr(data_pos)[i]);
-      } else if (p.type == 2) {
-        for (std::size_t i = 0; i < count; ++i) p.ints.push_back(b.I16(data_pos + 2 * i, "int16 parameter"));
+    std::string name;
+    std::size_t off_pos = 0, item_end = 0;
+    int next_offset = 0;
+    try {
+      const std::size_t name_len = static_cast<std::size_t>(std::abs(name_len_signed));
+      b.Need(pos + 2, name_len + 2, "parameter name");
+      name = std::string(reinterpret_cast<const char*>(b.Ptr(pos + 2)), name_len);
+      off_pos = pos + 2 + name_len;
+      next_offset = b.I16(off_pos, "offset to next parameter");
+      if (off_pos + 2 > hard_end) b.FailAt(off_pos, "parameter " + name + " extends past the parameter section");
+      std::size_t q = off_pos + 2;
+      if (group_id < 0) {
+        const std::size_t desc_len = b.U8(q, "group description length");
+        b.Need(q + 1, desc_len, "group description");
+        groups[-group_id] = Upper(Trim(name));
+        item_end = q + 1 + desc_len;
       } else {
-        for (std::size_t i = 0; i < count; ++i)
-          p.floats.push_back(static_cast<float>(b.F32(data_pos + 4 * i, "float parameter")));
+        Pending pend;
+        pend.group_id = group_id;
+        C3dParameter& p = pend.p;
+        p.name = Upper(Trim(name));
+        p.locked = name_len_signed < 0;
+        p.type = b.I8(q, "parameter type");
+        if (p.type != -1 && p.type != 1 && p.type != 2 && p.type != 4)
+          b.FailAt(q, "parameter " + p.name + " has invalid type " + std::to_string(p.type) +
+                          " (expected -1, 1, 2 or 4)");
+        const std::size_t ndims = b.U8(q + 1, "parameter dimension count");
+        b.Need(q + 2, ndims, "parameter dimensions");
+        std::size_t count = 1;
+        const std::size_t elem = static_cast<std::size_t>(std::abs(p.type));
+        for (std::size_t d = 0; d < ndims; ++d) {
+          const int dim = b.Ptr(q + 2)[d];
+          p.dims.push_back(dim);
+          count *= static_cast<std::size_t>(dim);
+          if (count * elem > b.size()) b.FailAt(q + 2 + d, "parameter " + p.name + " dimensions exceed the file size");
+        }
+        const std::size_t data_pos = q + 2 + ndims;
+        std::size_t nbytes = count * elem;
+        spend(count, q + 2, p.name);
+        if (data_pos + nbytes > hard_end && p.type == -1 && data_pos <= hard_end) {
+          // Declared longer than the room left: keep the whole strings before hard_end.
+          const std::size_t room = hard_end - data_pos;
+          const std::size_t len = ndims <= 1 ? room : static_cast<std::size_t>(p.dims[0]);
+          const std::size_t strings = ndims <= 1 ? 1 : (len == 0 ? 0 : room / len);
+          nbytes = ndims <= 1 ? room : strings * len;
+          warnings->push_back("C3D " + b.source() + ": byte offset " + std::to_string(data_pos) + ": parameter " +
+                              p.name + " declares " + std::to_string(count) + " characters but only " +
+                              std::to_string(room) + " bytes are left before byte " + std::to_string(hard_end) +
+                              "; kept " + (ndims <= 1 ? "them" : "its first " + std::to_string(strings) + " strings") +
+                              " and ignored any parameter after it");
+          truncated = true;
+          if (ndims <= 1) {
+            p.strings.push_back(TrimRight(std::string(reinterpret_cast<const char*>(b.Ptr(data_pos)), room)));
+            p.dims.assign({static_cast<int>(std::min<std::size_t>(room, 255))});
+          } else {
+            for (std::size_t i = 0; i < strings; ++i)
+              p.strings.push_back(TrimRight(std::string(reinterpret_cast<const char*>(b.Ptr(data_pos + i * len)), len)));
+            p.dims.assign({static_cast<int>(len), static_cast<int>(strings)});
+          }
+          overrun(data_pos + nbytes, p.name);
+          params.push_back(std::move(pend));
+          break;
+        }
+        b.Need(data_pos, nbytes, "data of parameter " + p.name);
+        if (data_pos + nbytes > hard_end)
+          b.FailAt(data_pos, "data of parameter " + p.name + " extends past the parameter section");
+        if (p.type == -1) {
+          const char* c = reinterpret_cast<const char*>(b.Ptr(data_pos));
+          if (ndims <= 1) {
+            p.strings.push_back(TrimRight(std::string(c, nbytes)));
+          } else {
+            const std::size_t len = static_cast<std::size_t>(p.dims[0]);
+            std::size_t n = 1;  // number of strings = product of dims[1..]
+            for (std::size_t d = 1; d < ndims; ++d) {
+              n *= static_cast<std::size_t>(p.dims[d]);
+              if (n > b.size()) b.FailAt(q + 2, "parameter " + p.name + " has too many strings");
+            }
+            spend(n, q + 2, p.name);
+            for (std::size_t i = 0; i < n; ++i)
+              p.strings.push_back(len == 0 ? std::string() : TrimRight(std::string(c + i * len, len)));
+          }
+        } else if (p.type == 1) {
+          for (std::size_t i = 0; i < count; ++i) p.ints.push_back(b.Ptr(data_pos)[i]);
+        } else if (p.type == 2) {
+          for (std::size_t i = 0; i < count; ++i) p.ints.push_back(b.I16(data_pos + 2 * i, "int16 parameter"));
+        } else {
+          for (std::size_t i = 0; i < count; ++i)
+            p.floats.push_back(static_cast<float>(b.F32(data_pos + 4 * i, "float parameter")));
+        }
+        const std::size_t desc_pos = data_pos + nbytes;
+        const std::size_t desc_len = b.U8(desc_pos, "parameter description length");
+        b.Need(desc_pos + 1, desc_len, "parameter description");
+        p.description = TrimRight(std::string(reinterpret_cast<const char*>(b.Ptr(desc_pos + 1)), desc_len));
+        item_end = desc_pos + 1 + desc_len;
+        if (item_end > hard_end) b.FailAt(desc_pos, "description of parameter " + p.name + " extends past the parameter section");
+        params.push_back(std::move(pend));
       }
-      const std::size_t desc_pos = data_pos + nbytes;
-      const std::size_t desc_len = b.U8(desc_pos, "parameter description length");
-      b.Need(desc_pos + 1, desc_len, "parameter description");
-      p.description = TrimRight(std::string(reinterpret_cast<const char*>(b.Ptr(desc_pos + 1)), desc_len));
-      item_end = desc_pos + 1 + desc_len;
-      params.push_back(std::move(pend));
+      overrun(item_end, Upper(Trim(name)));
+      if (next_offset == 0) break;  // last parameter
+      if (next_offset < 0)
+        b.FailAt(off_pos, "negative offset " + std::to_string(next_offset) + " to the next parameter after " + name);
+      // Items may not overlap (some writers leave padding between them, which is fine).
+      if (off_pos + static_cast<std::size_t>(next_offset) < item_end)
+        b.FailAt(off_pos, "offset " + std::to_string(next_offset) + " to the next parameter points inside " + name +
+                              " (which ends at byte " + std::to_string(item_end) + ")");
+    } catch (const MocapError& e) {
+      // Keep what was read before a broken item; ParseC3d decides whether that is enough.
+      if (params.empty() && groups.empty()) throw;
+      out.broken_at = pos;
+      out.broken_what = e.what();
+      break;
     }
-    if (next_offset == 0) break;  // last parameter
-    if (next_offset < 0)
-      b.FailAt(off_pos, "negative offset " + std::to_string(next_offset) + " to the next parameter after " + name);
     pos = off_pos + static_cast<std::size_t>(next_offset);
-    // Items may not overlap (some writers leave padding between them, which is fine).
-    if (pos < item_end)
-      b.FailAt(off_pos, "offset " + std::to_string(next_offset) + " to the next parameter points inside " + name +
-                            " (which ends at byte " + std::to_string(item_end) + ")");
   }
-  std::vector<C3dParameter> out;
-  out.reserve(params.size());
+  out.parameters.reserve(params.size());
   for (Pending& pend : params) {
     auto it = groups.find(pend.group_id);
     pend.p.group = it != groups.end() ? it->second : "GROUP" + std::to_string(pend.group_id);
-    out.push_back(std::move(pend.p));
+    out.parameters.push_back(std::move(pend.p));
   }
+  if (out.broken_at > 0)
+    warnings->push_back("C3D " + b.source() + ": the parameter section is broken at byte offset " +
+                        std::to_string(out.broken_at) + " (" + out.broken_what + "); kept the " +
+                        std::to_string(out.parameters.size()) + " parameters before it, ignored the rest");
   return out;
 }
 
@@ -244,6 +316,87 @@ double UnitsPerMetre(const std::string& units) {
   if (u == "CM" || u == "CENTIMETERS" || u == "CENTIMETRES") return 100.0;
   if (u == "M" || u == "METERS" || u == "METRES") return 1.0;
   return 0.0;
+}
+
+struct FrameRange {
+  std::uint64_t first = 1;
+  std::uint64_t count = 0;
+};
+
+// The frame range. Sources, in order of precedence: TRIAL:ACTUAL_START_FIELD / END_FIELD
+// (word pairs, for > 65535 frames), POINT:FRAMES when > 65535 or the header range is empty,
+// the header's first / last frame words. When the sources disagree, the file size decides:
+// the data section holds a whole number of frames, padded to a 512-byte block at most, and
+// the one source whose count matches that is read, with a warning. A count that no source
+// makes fit is a truncated file (MocapError with the byte offset).
+FrameRange ResolveFrames(const Bytes& b, C3dFile& f, std::uint64_t h_first, std::uint64_t h_last,
+                         std::uint64_t data_start, std::uint64_t bytes_per_frame) {
+  struct Source {
+    std::string name;
+    FrameRange range;
+  };
+  std::vector<Source> sources;
+  const C3dParameter* t_start = f.FindParameter("TRIAL:ACTUAL_START_FIELD");
+  const C3dParameter* t_end = f.FindParameter("TRIAL:ACTUAL_END_FIELD");
+  if (t_start && t_end && t_start->type == 2 && t_end->type == 2 && t_start->ints.size() >= 2 &&
+      t_end->ints.size() >= 2) {
+    auto field = [](const C3dParameter& p) {
+      return static_cast<std::uint64_t>(static_cast<std::uint16_t>(p.ints[0])) +
+             65536ull * static_cast<std::uint16_t>(p.ints[1]);
+    };
+    const std::uint64_t first = field(*t_start), last = field(*t_end);
+    if (last < first)
+      b.Fail("TRIAL:ACTUAL_END_FIELD " + std::to_string(last) + " < ACTUAL_START_FIELD " + std::to_string(first));
+    sources.push_back({"TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD", {first, last - first + 1}});
+  }
+  const bool header_ok = h_last >= h_first;
+  const Source header{"the header (frames " + std::to_string(h_first) + " to " + std::to_string(h_last) + ")",
+                      {h_first, header_ok ? h_last - h_first + 1 : 0}};
+  const C3dParameter* p_frames = f.FindParameter("POINT:FRAMES");
+  const Source point_frames{"POINT:FRAMES", {h_first, p_frames ? CountParam(b, *p_frames) : 0}};
+  const bool frames_first = p_frames && (point_frames.range.count > 65535 || !header_ok);
+  if (frames_first) sources.push_back(point_frames);
+  if (header_ok || sources.empty()) sources.push_back(header);
+  if (p_frames && !frames_first) sources.push_back(point_frames);
+  const FrameRange& r0 = sources[0].range;
+  if (r0.first > 0x7fffffffull || r0.count > 0x7fffffffull || r0.first + r0.count > 0x80000000ull)
+    b.Fail("frame numbers exceed 2^31 (first " + std::to_string(r0.first) + ", count " + std::to_string(r0.count) +
+           ", from " + sources[0].name + ")");
+  const Source& preferred = sources[0];
+  if (bytes_per_frame == 0) {
+    if (preferred.range.count > kMaxEmptyFrames)
+      b.Fail("frame count " + std::to_string(preferred.range.count) + " with no data per frame");
+    return preferred.range;
+  }
+  const std::uint64_t data_bytes = b.size() - data_start;
+  const std::uint64_t available = data_bytes / bytes_per_frame;
+  auto fits = [&](const Source& s) { return s.range.count <= available; };
+  auto exact = [&](const Source& s) { return fits(s) && data_bytes - s.range.count * bytes_per_frame < kBlock; };
+  const Source* chosen = fits(preferred) ? &preferred : nullptr;
+  const Source* exact_one = nullptr;
+  int n_exact = 0;
+  for (const Source& s : sources)
+    if (s.range.count != preferred.range.count && exact(s)) {
+      exact_one = &s;
+      ++n_exact;
+    }
+  if (!exact(preferred) && n_exact == 1) chosen = exact_one;
+  if (!chosen)
+    b.FailAt(data_start + available * bytes_per_frame,
+             "file truncated: " + std::to_string(preferred.range.count) + " frames of " +
+                 std::to_string(bytes_per_frame) + " bytes declared (" + preferred.name + "), room for " +
+                 std::to_string(available));
+  std::string others;
+  for (const Source& s : sources)
+    if (s.range.count != chosen->range.count)
+      others += (others.empty() ? "" : ", ") + s.name + " says " + std::to_string(s.range.count);
+  if (!others.empty())
+    f.warnings.push_back("C3D " + b.source() + ": frame counts disagree: " + chosen->name + " says " +
+                         std::to_string(chosen->range.count) + ", " + others + "; the data section (" +
+                         std::to_string(data_bytes) + " bytes from byte " + std::to_string(data_start) + ", " +
+                         std::to_string(bytes_per_frame) + " bytes per frame) holds " + std::to_string(available) +
+                         ": read " + std::to_string(chosen->range.count) + " frames");
+  return chosen->range;
 }
 
 }  // namespace
@@ -328,7 +481,23 @@ C3dFile ParseC3d(const std::uint8_t* data, std::size_t size, const std::string& 
   const std::uint64_t h_analog_spf = b.U16(18, "header analog samples per frame");
   const double h_rate = b.F32(20, "header frame rate");
 
-  f.parameters = ParseParameters(b, param_start, param_blocks);
+  // The parameters may run past their declared block count up to the data section.
+  const std::size_t data_start_hint = h_data_start > 0 ? (h_data_start - 1) * kBlock : 0;
+  const std::size_t param_hard_end = data_start_hint > param_start ? data_start_hint : size;
+  ParameterSection section = ParseParameters(b, param_start, param_blocks, param_hard_end, &f.warnings);
+  f.parameters = std::move(section.parameters);
+  if (section.broken_at > 0) {
+    // Only the parameters before the break are known: enough if those that define the data
+    // layout and scaling were among them.
+    auto refuse = [&](const std::string& lost) {
+      b.FailAt(section.broken_at, "the parameter section is broken before " + lost + " (" + section.broken_what + ")");
+    };
+    if (!f.FindParameter("POINT:USED")) refuse("POINT:USED");
+    if (h_points > 0 && !f.FindParameter("POINT:UNITS")) refuse("POINT:UNITS, needed to convert the points");
+    if (h_analog_per_frame > 0)
+      for (const char* k : {"ANALOG:USED", "ANALOG:SCALE", "ANALOG:OFFSET", "ANALOG:GEN_SCALE", "ANALOG:FORMAT"})
+        if (!f.FindParameter(k)) refuse(std::string(k) + ", needed to read the analog channels");
+  }
 
   // Points.
   std::uint64_t n_points = h_points;
@@ -358,32 +527,7 @@ C3dFile ParseC3d(const std::uint8_t* data, std::size_t size, const std::string& 
   }
   if (data_start_block == 0) b.FailAt(16, "data start block is 0");
 
-  // Frame range.
-  std::uint64_t first = h_first, n_frames = h_last >= h_first ? h_last - h_first + 1 : 0;
-  const C3dParameter* t_start = f.FindParameter("TRIAL:ACTUAL_START_FIELD");
-  const C3dParameter* t_end = f.FindParameter("TRIAL:ACTUAL_END_FIELD");
-  const C3dParameter* p_frames = f.FindParameter("POINT:FRAMES");
-  if (t_start && t_end && t_start->type == 2 && t_end->type == 2 && t_start->ints.size() >= 2 &&
-      t_end->ints.size() >= 2) {
-    auto field = [](const C3dParameter& p) {
-      return static_cast<std::uint64_t>(static_cast<std::uint16_t>(p.ints[0])) +
-             65536ull * static_cast<std::uint16_t>(p.ints[1]);
-    };
-    first = field(*t_start);
-    const std::uint64_t last = field(*t_end);
-    if (last < first)
-      b.Fail("TRIAL:ACTUAL_END_FIELD " + std::to_string(last) + " < ACTUAL_START_FIELD " + std::to_string(first));
-    n_frames = last - first + 1;
-  } else if (p_frames) {
-    const std::uint64_t n = CountParam(b, *p_frames);
-    if (n > 65535 || h_last < h_first) n_frames = n;
-  }
-  if (first > 0x7fffffffull || n_frames > 0x7fffffffull || first + n_frames > 0x80000000ull)
-    b.Fail("frame numbers exceed 2^31 (first " + std::to_string(first) + ", count " + std::to_string(n_frames) + ")");
-  f.first_frame = static_cast<int>(first);
-  f.last_frame = static_cast<int>(first + n_frames) - 1;
-
-  // Analog layout.
+  // Analog layout: the header's analog values per frame define the data layout.
   std::uint64_t n_channels = 0, spf = 0;
   if (h_analog_per_frame > 0) {
     if (const C3dParameter* p = f.FindParameter("ANALOG:USED")) n_channels = CountParam(b, *p);
@@ -399,10 +543,19 @@ C3dFile ParseC3d(const std::uint8_t* data, std::size_t size, const std::string& 
       const double ar = NumberOf(b, *p, 0);
       if (std::isfinite(ar) && ar > 0.0 && rate > 0.0) {
         const double ratio = ar / rate;
-        if (std::abs(ratio - static_cast<double>(spf)) > 1e-6 * std::max(1.0, ratio))
-          b.Fail("ANALOG:RATE / POINT:RATE = " + std::to_string(ar) + " / " + std::to_string(rate) +
-                 " disagrees with " + std::to_string(spf) + " analog samples per frame in the header");
-        analog_rate = ar;
+        if (std::abs(ratio - static_cast<double>(spf)) > 1e-6 * std::max(1.0, ratio)) {
+          // The samples are stored spf per frame whatever ANALOG:RATE says (the data section
+          // size is checked against that layout below): their rate is POINT:RATE * spf.
+          f.warnings.push_back("C3D " + source + ": ANALOG:RATE / POINT:RATE = " + text::FormatDouble(ar) + " / " +
+                               text::FormatDouble(rate) + " = " + text::FormatDouble(ratio) + " disagrees with the " +
+                               std::to_string(spf) + " analog sample(s) per frame of the header (" +
+                               std::to_string(h_analog_per_frame) + " values for " + std::to_string(n_channels) +
+                               " channels); assumed " + std::to_string(spf) +
+                               " per frame, analog rate = POINT:RATE * " + std::to_string(spf) + " = " +
+                               text::FormatDouble(analog_rate) + " Hz");
+        } else {
+          analog_rate = ar;
+        }
       }
     }
   }
@@ -412,15 +565,12 @@ C3dFile ParseC3d(const std::uint8_t* data, std::size_t size, const std::string& 
   const std::uint64_t bytes_per_frame = (4 * n_points + h_analog_per_frame) * word;
   const std::uint64_t data_start = (data_start_block - 1) * kBlock;
   if (data_start > size) b.FailAt(16, "data section starts at byte " + std::to_string(data_start) + " beyond the file end");
-  if (bytes_per_frame == 0) {
-    if (n_frames > kMaxEmptyFrames) b.Fail("frame count " + std::to_string(n_frames) + " with no data per frame");
-  } else {
-    const std::uint64_t available = (size - data_start) / bytes_per_frame;
-    if (n_frames > available)
-      b.FailAt(data_start + available * bytes_per_frame,
-               "file truncated: " + std::to_string(n_frames) + " frames of " + std::to_string(bytes_per_frame) +
-                   " bytes declared, room for " + std::to_string(available));
-  }
+
+  // Frame range.
+  const FrameRange frames = ResolveFrames(b, f, h_first, h_last, data_start, bytes_per_frame);
+  const std::uint64_t first = frames.first, n_frames = frames.count;
+  f.first_frame = static_cast<int>(first);
+  f.last_frame = static_cast<int>(first + n_frames) - 1;
   if (n_frames > 0 && !(rate > 0.0 && std::isfinite(rate)))
     b.Fail("POINT:RATE " + std::to_string(rate) + " must be positive and finite");
   if (scale == 0.0 && bytes_per_frame > 0 && n_frames > 0) b.Fail("POINT:SCALE and header scale are 0");
@@ -533,6 +683,8 @@ C3dFile ParseC3d(const std::uint8_t* data, std::size_t size, const std::string& 
       }
     }
   }
+  m.warnings = f.warnings;
+  a.warnings = f.warnings;
   return f;
 }
 

@@ -56,7 +56,11 @@ struct C3dFile {
   int last_frame = 0;                       // inclusive
   C3dProcessor processor = C3dProcessor::kIntel;
   double point_scale = -1.0;                // POINT:SCALE (negative = float storage)
-  int analog_samples_per_frame = 0;         // ANALOG:RATE / POINT:RATE
+  int analog_samples_per_frame = 0;         // header analog values per frame / ANALOG:USED
+  // Quirks read anyway, each naming the file, what was odd and what was assumed (parameter
+  // section longer than declared, frame counts that disagree, ANALOG:RATE against the header
+  // layout, ...). Also copied into markers.warnings and analog.warnings.
+  std::vector<std::string> warnings;
 
   // "GROUP:NAME" (case-insensitive) -> parameter, nullptr if absent.
   const C3dParameter* FindParameter(const std::string& group_colon_name) const;

@@ -9,28 +9,20 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 #include "mocap/c3d_binary.h"
+#include "mocap/mocap_test_util.h"
 #include "mocap/trc.h"
 
 namespace cosim::mocap {
 namespace {
 
-const std::string kData = std::string(COSIM_SOURCE_DIR) + "/mocap/testdata/";
-
-std::vector<std::uint8_t> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-template <typename Fn>
-void ExpectMocapError(Fn fn, std::vector<std::string> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception";
-  } catch (const MocapError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectMocapError;
+using testing::FindLoc;
+using testing::kData;
+using testing::ParamLoc;
+using testing::ReadBytes;
 
 // Rounds to 5 significant digits (the precision of the OpenSim std TRC, "%.5g").
 double Round5(double v) {
@@ -381,60 +373,11 @@ TEST(C3dTest, MoreThan255LabelsUseLabels2) {
   EXPECT_EQ(r.GetStrings("POINT:LABELS2").size(), 45u);
   EXPECT_EQ(r.markers.names[299], "M299");
   ExpectSame(s, r);
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/mocap_many.c3d";
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "mocap_many.c3d";
   WriteC3d(path, s.m, s.a, s.o);
   ExpectSame(s, ReadC3d(path));
   std::remove(path.c_str());
-}
-
-// Test-side walk of an Intel C3D parameter section (independent of the reader): where the
-// data of each parameter is, to corrupt specific values.
-struct ParamLoc {
-  std::string key;     // GROUP:NAME
-  std::size_t data;    // byte offset of the first element
-  int type;            // -1, 1, 2, 4
-  std::size_t count;   // number of elements
-};
-
-std::vector<ParamLoc> LocateParameters(const std::vector<std::uint8_t>& b) {
-  std::vector<ParamLoc> out;
-  std::map<int, std::string> groups;
-  std::vector<std::pair<int, ParamLoc>> pending;
-  std::size_t pos = (b[0] - 1) * 512 + 4;
-  while (pos + 2 < b.size()) {
-    const int len = std::abs(static_cast<std::int8_t>(b[pos]));
-    const int gid = static_cast<std::int8_t>(b[pos + 1]);
-    if (len == 0 || gid == 0) break;
-    const std::string name(reinterpret_cast<const char*>(&b[pos + 2]), len);
-    const std::size_t off = pos + 2 + len;
-    const int next = static_cast<std::int16_t>(b[off] | (b[off + 1] << 8));
-    if (gid < 0) {
-      groups[-gid] = name;
-    } else {
-      ParamLoc l;
-      l.type = static_cast<std::int8_t>(b[off + 2]);
-      const int nd = b[off + 3];
-      l.count = 1;
-      for (int d = 0; d < nd; ++d) l.count *= b[off + 4 + d];
-      l.data = off + 4 + nd;
-      l.key = name;
-      pending.emplace_back(gid, l);
-    }
-    if (next <= 0) break;
-    pos = off + next;
-  }
-  for (auto& [gid, l] : pending) {
-    l.key = groups[gid] + ":" + l.key;
-    out.push_back(l);
-  }
-  return out;
-}
-
-ParamLoc FindLoc(const std::vector<std::uint8_t>& b, const std::string& key) {
-  for (const ParamLoc& l : LocateParameters(b))
-    if (l.key == key) return l;
-  ADD_FAILURE() << key << " not found";
-  return {};
 }
 
 TEST(C3dTest, CorruptFilesThrowWithOffsetOrParameter) {
@@ -485,11 +428,16 @@ TEST(C3dTest, CorruptFilesThrowWithOffsetOrParameter) {
     ExpectMocapError([&] { parse(b); }, {"POINT:UNITS 'in'"});
   }
   {
+    // ANALOG:RATE against the header layout: read with the header's 10 samples per frame
+    // (c3d_quirks_test.cc has the details).
     auto b = good;
     const ParamLoc l = FindLoc(b, "ANALOG:RATE");
     const float r = 1234.0f;
     std::memcpy(&b[l.data], &r, 4);
-    ExpectMocapError([&] { parse(b); }, {"ANALOG:RATE / POINT:RATE", "10 analog samples per frame"});
+    const C3dFile f = parse(b);
+    ASSERT_EQ(f.warnings.size(), 1u);
+    EXPECT_NE(f.warnings[0].find("ANALOG:RATE / POINT:RATE = 1234 / 100"), std::string::npos) << f.warnings[0];
+    EXPECT_EQ(f.analog_samples_per_frame, 10);
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "mocap/c3d.h"
 #include "mocap/c3d_binary.h"
+#include "mocap/file_output.h"
 
 namespace cosim::mocap {
 namespace {
@@ -236,6 +237,20 @@ std::vector<std::uint8_t> EncodeC3d(const MarkerTrajectories& markers, const Ana
     c3d_binary::StoreU16(q, static_cast<std::uint16_t>(static_cast<std::int64_t>(r) & 0xFFFF), proc);
     q += 2;
   };
+  // Nothing non-finite is written: a missing marker (NaN in all three coordinates) is stored
+  // invalid (residual -1, coordinates 0); any other non-finite value is an error.
+  for (std::size_t f = 0; f < n_frames; ++f) {
+    for (std::size_t k = 0; k < n_points; ++k) {
+      const Eigen::Vector3d& p = markers.positions[f][k];
+      if (!p.allFinite() && !p.array().isNaN().all())
+        Fail("marker " + markers.names[k] + " frame " + std::to_string(f) +
+             " has a non-finite coordinate; only a wholly missing marker (NaN NaN NaN) is allowed");
+    }
+    for (std::size_t c = 0; c < n_channels; ++c)
+      for (std::size_t s = 0; s < spf; ++s)
+        if (!std::isfinite(analog.samples[c][f * spf + s]))
+          Fail("analog channel " + analog.names[c] + " sample " + std::to_string(f * spf + s) + " is not finite");
+  }
   for (std::size_t f = 0; f < n_frames; ++f) {
     for (std::size_t k = 0; k < n_points; ++k) {
       const Eigen::Vector3d& p = markers.positions[f][k];
@@ -263,10 +278,9 @@ std::vector<std::uint8_t> EncodeC3d(const MarkerTrajectories& markers, const Ana
 void WriteC3d(const std::string& path, const MarkerTrajectories& markers, const AnalogData& analog,
               const C3dWriteOptions& options) {
   const std::vector<std::uint8_t> bytes = EncodeC3d(markers, analog, options);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw MocapError("C3D " + path + ": cannot open for writing");
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw MocapError("C3D " + path + ": write failed");
+  WriteFileAtomically(path, "C3D", [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  });
 }
 
 }  // namespace cosim::mocap

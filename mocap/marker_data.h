@@ -23,6 +23,9 @@ struct MarkerTrajectories {
   // positions[f][m]: marker m at frame f [m] in the lab frame of the file; NaN if missing.
   std::vector<std::vector<Eigen::Vector3d>> positions;
   std::string source_units = "m";         // units found in the file ("mm", "m", ...)
+  // Quirks of the file that were read anyway, each naming the file and what was odd and
+  // assumed (e.g. TRC marker names without data columns). Callers print them.
+  std::vector<std::string> warnings;
 
   int NumFrames() const { return static_cast<int>(time_s.size()); }
   int NumMarkers() const { return static_cast<int>(names.size()); }
@@ -41,6 +44,7 @@ struct AnalogData {
   std::vector<std::string> names;           // channel labels
   std::vector<std::string> units;           // per channel ("V", "N", ...), may be empty strings
   std::vector<std::vector<double>> samples; // samples[channel][i]
+  std::vector<std::string> warnings;        // quirks read anyway (see MarkerTrajectories)
 
   int NumChannels() const { return static_cast<int>(names.size()); }
   int ChannelIndex(const std::string& name) const {

@@ -12,50 +12,16 @@
 
 #include "mocap/c3d.h"
 #include "mocap/sto.h"
+#include "mocap/mocap_test_util.h"
 #include "mocap/trc.h"
 
 namespace cosim::mocap {
 namespace {
 
-const std::string kData = std::string(COSIM_SOURCE_DIR) + "/mocap/testdata/";
-
-std::vector<std::uint8_t> ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-// Data offsets of every parameter (Intel files), found by walking the section in the test.
-struct ParamLoc {
-  std::size_t data = 0;
-  int type = 0;
-  std::size_t count = 0;
-  std::size_t type_byte = 0;
-};
-
-std::vector<ParamLoc> LocateParameters(const std::vector<std::uint8_t>& b) {
-  std::vector<ParamLoc> out;
-  std::size_t pos = (b[0] - 1) * 512 + 4;
-  while (pos + 4 < b.size()) {
-    const int len = std::abs(static_cast<std::int8_t>(b[pos]));
-    const int gid = static_cast<std::int8_t>(b[pos + 1]);
-    if (len == 0 || gid == 0) break;
-    const std::size_t off = pos + 2 + len;
-    const int next = static_cast<std::int16_t>(b[off] | (b[off + 1] << 8));
-    if (gid > 0) {
-      ParamLoc l;
-      l.type_byte = off + 2;
-      l.type = static_cast<std::int8_t>(b[off + 2]);
-      const int nd = b[off + 3];
-      l.count = 1;
-      for (int d = 0; d < nd; ++d) l.count *= b[off + 4 + d];
-      l.data = off + 4 + nd;
-      out.push_back(l);
-    }
-    if (next <= 0) break;
-    pos = off + next;
-  }
-  return out;
-}
+using testing::kData;
+using testing::LocateParameters;
+using testing::ParamLoc;
+using testing::ReadBytes;
 
 // Checks the invariants a successfully parsed file must satisfy.
 void CheckConsistent(const C3dFile& f, std::size_t file_size, const std::string& what) {

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <optional>
 
+#include "mocap/file_output.h"
 #include "mocap/text_util.h"
 
 namespace cosim::mocap {
@@ -153,8 +154,16 @@ void WriteSto(const std::string& path, const Table& t) {
       fail("header entry " + Quote(k) + " must be a non-empty key without '=' or newlines");
   if (bad_text(t.name) || t.name.find('=') != std::string::npos) fail("name " + Quote(t.name) + " is invalid");
 
-  std::ofstream out(path, std::ios::binary);
-  if (!out) fail("cannot open for writing");
+  // No NaN or infinity is ever written: a non-finite value is a bug upstream.
+  for (std::size_t r = 0; r < t.time.size(); ++r)
+    if (!std::isfinite(t.time[r])) fail("time of row " + std::to_string(r) + " is " + text::FormatDouble(t.time[r]));
+  for (Eigen::Index c = 0; c < t.data.cols(); ++c)
+    for (Eigen::Index r = 0; r < t.data.rows(); ++r)
+      if (!std::isfinite(t.data(r, c)))
+        fail("column " + Quote(t.labels[c]) + " row " + std::to_string(r) + " (time " +
+             text::FormatDouble(t.time[r]) + ") is " + text::FormatDouble(t.data(r, c)) +
+             "; non-finite values are not written");
+  WriteFileAtomically(path, "STO/MOT", [&](std::ostream& out) {
   out << (t.name.empty() ? std::string("table") : t.name) << "\n";
   const std::string version = t.HeaderValue("version");
   out << "version=" << (version.empty() ? std::string("1") : version) << "\n";
@@ -174,8 +183,7 @@ void WriteSto(const std::string& path, const Table& t) {
     for (Eigen::Index c = 0; c < t.data.cols(); ++c) out << "\t" << text::FormatDouble(t.data(r, c));
     out << "\n";
   }
-  out.flush();
-  if (!out) fail("write failed");
+  });
 }
 
 }  // namespace cosim::mocap

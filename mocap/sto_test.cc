@@ -6,20 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
+#include "mocap/mocap_test_util.h"
+
 namespace cosim::mocap {
 namespace {
 
-const std::string kData = std::string(COSIM_SOURCE_DIR) + "/mocap/testdata/";
+using testing::kData;
 
-template <typename Fn>
-void ExpectMocapError(Fn fn, std::vector<std::string> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception";
-  } catch (const MocapError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectMocapError;
 
 TEST(StoTest, ReadsOpenSimIkMotion) {
   const Table t = ReadSto(kData + "std_subject1_abdbonepin_IK_first300.mot");
@@ -46,7 +42,8 @@ TEST(StoTest, RoundTripIsExact) {
   Table t = ReadSto(kData + "std_subject1_abdbonepin_IK_first300.mot");
   t.data(5, 5) = 1.0 / 3.0;  // a value needing all 17 digits
   t.header.emplace_back("DataType", "double");
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/mocap_sto_roundtrip.sto";
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "mocap_sto_roundtrip.sto";
   WriteSto(path, t);
   const Table r = ReadSto(path);
   EXPECT_EQ(r.name, t.name);
@@ -68,22 +65,25 @@ TEST(StoTest, RoundTripIsExact) {
   std::remove(path.c_str());
 }
 
-TEST(StoTest, RoundTripInRadiansWithNaN) {
+TEST(StoTest, RoundTripInRadians) {
   Table t;
   t.name = "states";
   t.labels = {"a", "b/value with space"};
   t.time = {0.0, 0.5};
   t.data.resize(2, 2);
-  t.data << 1e-300, std::numeric_limits<double>::quiet_NaN(), -2.5, 3.0;
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/mocap_sto_rad.sto";
+  t.data << 1e-300, -0.0, -2.5, 3.0;
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "mocap_sto_rad.sto";
   WriteSto(path, t);
   const Table r = ReadSto(path);
   EXPECT_FALSE(r.in_degrees);
   EXPECT_EQ(r.data(0, 0), 1e-300);
-  EXPECT_TRUE(std::isnan(r.data(0, 1)));
+  EXPECT_TRUE(std::signbit(r.data(0, 1)));
   EXPECT_EQ(r.data(1, 1), 3.0);
   EXPECT_EQ(r.labels, t.labels);  // labels may contain spaces: the label line is tab separated
-  std::remove(path.c_str());
+  // NaN is read (OpenSim files have it) but never written (writer_output_test.cc).
+  t.data(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(WriteSto(path, t), MocapError);
 }
 
 TEST(StoTest, ReadsOpenSim1xHeader) {
@@ -134,7 +134,8 @@ TEST(StoTest, MalformedInputThrowsWithLineAndField) {
   Table t;
   t.labels = {"a"};
   t.time = {0.0};
-  ExpectMocapError([&] { WriteSto(std::string(COSIM_BINARY_DIR) + "/x.sto", t); }, {"0 rows"});
+  const cosim::test::ScratchDir scratch;
+  ExpectMocapError([&] { WriteSto(scratch / "x.sto", t); }, {"0 rows"});
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "mocap/file_output.h"
 #include "mocap/text_util.h"
 
 namespace cosim::mocap {
@@ -83,18 +84,23 @@ MarkerTrajectories ParseTrc(std::istream& in, const std::string& source) {
   m.source_units = units_it->second;
 
   next_line("the marker names line");
+  const int names_line = line_no;
+  // Names and their tab-separated field index (a name heads its X column: field 2 + 3k).
+  std::vector<std::pair<std::string, std::size_t>> named;
   {
     const std::vector<std::string_view> f = text::SplitTabs(line);
     if (f.size() < 2 || Trim(f[0]).substr(0, 5) != "Frame")
       Fail(source, line_no, "marker names line must start with Frame# and Time, found " + Quote(line));
     for (std::size_t i = 2; i < f.size(); ++i) {
       std::string_view name = Trim(f[i]);
-      if (!name.empty()) m.names.emplace_back(name);
+      if (!name.empty()) named.emplace_back(std::string(name), i);
     }
   }
-  if (m.NumMarkers() != num_markers)
-    Fail(source, line_no, "NumMarkers is " + std::to_string(num_markers) + " but " +
-                              std::to_string(m.NumMarkers()) + " marker names are given");
+  const int num_names = static_cast<int>(named.size());
+  if (num_names < num_markers)
+    Fail(source, line_no, "NumMarkers is " + std::to_string(num_markers) + " but " + std::to_string(num_names) +
+                              " marker names are given");
+  for (int k = 0; k < num_markers; ++k) m.names.push_back(named[k].first);
   next_line("the X1 Y1 Z1 line");
   {
     int coords = 0;
@@ -103,6 +109,25 @@ MarkerTrajectories ParseTrc(std::istream& in, const std::string& source) {
     if (coords != 3 * num_markers)
       Fail(source, line_no, "coordinate label line has " + std::to_string(coords) +
                                 " labels, expected 3 * NumMarkers = " + std::to_string(3 * num_markers));
+  }
+  if (num_names > num_markers) {
+    // More names than markers with data (Motion Analysis exports list virtual markers that
+    // have no columns). Unambiguous only if the names sit in the X/Y/Z column layout, so that
+    // the first NumMarkers head the data columns and the rest lie beyond the last one.
+    for (int k = 0; k < num_markers; ++k)
+      if (named[k].second != 2 + 3 * static_cast<std::size_t>(k))
+        Fail(source, names_line,
+             "NumMarkers is " + std::to_string(num_markers) + " (and line " + std::to_string(line_no) + " has " +
+                 std::to_string(3 * num_markers) + " coordinate labels) but " + std::to_string(num_names) +
+                 " marker names are given, and name " + Quote(named[k].first) + " is not above column X" +
+                 std::to_string(k + 1) + ": cannot tell which names have data");
+    std::string extra;
+    for (int k = num_markers; k < num_names; ++k) extra += (extra.empty() ? "" : ", ") + named[k].first;
+    m.warnings.push_back("TRC " + source + ":" + std::to_string(names_line) + ": " + std::to_string(num_names) +
+                         " marker names for NumMarkers " + std::to_string(num_markers) + " (and " +
+                         std::to_string(num_markers) + " markers of X/Y/Z columns): the last " +
+                         std::to_string(num_names - num_markers) +
+                         " have no data columns and are ignored (virtual markers?): " + extra);
   }
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -169,10 +194,22 @@ void WriteTrc(const std::string& path, const MarkerTrajectories& m, const std::s
   for (const std::string& n : m.names)
     if (n.empty() || n.find_first_of("\t\r\n") != std::string::npos)
       throw MocapError("TRC " + path + ": marker name " + Quote(n) + " is empty or has a tab/newline");
-  if (!(m.rate_hz > 0.0)) throw MocapError("TRC " + path + ": rate_hz must be > 0");
-
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw MocapError("TRC " + path + ": cannot open for writing");
+  if (!(m.rate_hz > 0.0) || !std::isfinite(m.rate_hz)) throw MocapError("TRC " + path + ": rate_hz must be > 0");
+  // No NaN or infinity is written: a missing marker (NaN in all three coordinates, the
+  // readers' convention) is written as three empty fields; anything else non-finite is a bug.
+  for (std::size_t f = 0; f < m.positions.size(); ++f) {
+    if (!std::isfinite(m.time_s[f]))
+      throw MocapError("TRC " + path + ": time of frame " + std::to_string(f) + " is " + text::FormatDouble(m.time_s[f]));
+    for (std::size_t k = 0; k < m.names.size(); ++k) {
+      const Eigen::Vector3d& p = m.positions[f][k];
+      if (!p.allFinite() && !p.array().isNaN().all())
+        throw MocapError("TRC " + path + ": marker " + Quote(m.names[k]) + " frame " + std::to_string(f) +
+                         " has a non-finite coordinate (" + text::FormatDouble(p.x()) + " " +
+                         text::FormatDouble(p.y()) + " " + text::FormatDouble(p.z()) +
+                         "); only a wholly missing marker (NaN NaN NaN) is allowed, and it is written empty");
+    }
+  }
+  WriteFileAtomically(path, "TRC", [&](std::ostream& out) {
   const std::string base = path.substr(path.find_last_of("/\\") + 1);
   const std::string rate = text::FormatDouble(m.rate_hz);
   const std::string nf = std::to_string(m.NumFrames());
@@ -188,16 +225,15 @@ void WriteTrc(const std::string& path, const MarkerTrajectories& m, const std::s
     for (int f = 0; f < m.NumFrames(); ++f) {
     out << (f + 1) << "\t" << text::FormatDouble(m.time_s[f]);
     for (const Eigen::Vector3d& p : m.positions[f]) {
-      if (!p.allFinite()) {  // "NaN" like OpenSim's own files (empty fields may be collapsed)
-        out << "\tNaN\tNaN\tNaN";
+      if (!p.allFinite()) {  // missing: empty fields (OpenSim reads them as missing)
+        out << "\t\t\t";
         continue;
       }
       for (int c = 0; c < 3; ++c) out << "\t" << text::FormatDouble(p[c] * per_metre);
     }
     out << "\n";
   }
-  out.flush();
-  if (!out) throw MocapError("TRC " + path + ": write failed");
+  });
 }
 
 }  // namespace cosim::mocap

@@ -6,25 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
+#include "mocap/mocap_test_util.h"
+
 namespace cosim::mocap {
 namespace {
 
-const std::string kData = std::string(COSIM_SOURCE_DIR) + "/mocap/testdata/";
+using testing::kData;
 
-std::string TempPath(const std::string& name) {
-  return std::string(COSIM_BINARY_DIR) + "/mocap_trc_test_" + name;
-}
-
-// Expects `fn` to throw MocapError whose message contains every string in `parts`.
-template <typename Fn>
-void ExpectMocapError(Fn fn, std::vector<std::string> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception";
-  } catch (const MocapError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
-}
+using testing::ExpectMocapError;
 
 TEST(TrcTest, ReadsOpenSimWalking2HeaderAndValuesInMetres) {
   const MarkerTrajectories m = ReadTrc(kData + "std_walking2_markers.trc");
@@ -78,7 +69,8 @@ MarkerTrajectories MakeTrajectories() {
 
 TEST(TrcTest, RoundTripInMetresIsExact) {
   const MarkerTrajectories m = MakeTrajectories();
-  const std::string path = TempPath("m.trc");
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "m.trc";
   WriteTrc(path, m, "m");
   const MarkerTrajectories r = ReadTrc(path);
   ASSERT_EQ(r.NumFrames(), m.NumFrames());
@@ -100,7 +92,8 @@ TEST(TrcTest, RoundTripInMillimetresWithinTwoRoundings) {
   // Writing multiplies by 1000 and reading divides by 1000: two correctly rounded operations,
   // so the result is within 2 ulp (relative 2 * 2^-52) of the original.
   const MarkerTrajectories m = MakeTrajectories();
-  const std::string path = TempPath("mm.trc");
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "mm.trc";
   WriteTrc(path, m, "mm");
   const MarkerTrajectories r = ReadTrc(path);
   EXPECT_EQ(r.source_units, "mm");
@@ -115,7 +108,7 @@ TEST(TrcTest, RoundTripInMillimetresWithinTwoRoundings) {
   std::ifstream in(path);
   std::string l1, l2, l3, l4, l5;
   std::getline(in, l1), std::getline(in, l2), std::getline(in, l3), std::getline(in, l4), std::getline(in, l5);
-  EXPECT_EQ(l1, "PathFileType\t4\t(X/Y/Z)\tmocap_trc_test_mm.trc");
+  EXPECT_EQ(l1, "PathFileType\t4\t(X/Y/Z)\tmm.trc");
   EXPECT_EQ(l2, "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames");
   EXPECT_EQ(l3, "120\t120\t7\t3\tmm\t120\t1\t7");
   EXPECT_EQ(l4.substr(0, 14), "Frame#\tTime\tA\t");
@@ -167,6 +160,39 @@ TEST(TrcTest, MalformedInputThrowsWithLineAndField) {
   ExpectMocapError([&] { parse("hello\n"); }, {"bad.trc:1", "PathFileType"});
   ExpectMocapError([&] { parse(std::string(kHead)); }, {"bad.trc:3", "file ends"});
   ExpectMocapError([&] { ReadTrc("/nonexistent/x.trc"); }, {"/nonexistent/x.trc", "cannot open"});
+}
+
+// A Motion Analysis export lists virtual markers (no data columns) after the real ones:
+// NumMarkers 2, the X/Y/Z row and the data have 2 markers, the names row has 4. The data is
+// unambiguous (the names sit above their X columns), so it reads, with a warning naming the
+// file, the line and the ignored names.
+TEST(TrcTest, ExtraMarkerNamesWithoutColumnsReadWithAWarning) {
+  std::istringstream in(std::string(kHead) + "100\t100\t2\t2\tmm\t100\t1\t2\n" +
+                        "Frame#\tTime\tP\t\t\tQ\t\t\tV1\t\t\tV2\t\t\t\n"
+                        "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+                        "\n"
+                        "1\t0\t1\t2\t3\t4\t5\t6\n"
+                        "2\t0.01\t7\t8\t9\t10\t11\t12\n");
+  const MarkerTrajectories m = ParseTrc(in, "virtual.trc");
+  ASSERT_EQ(m.NumMarkers(), 2);
+  EXPECT_EQ(m.names, (std::vector<std::string>{"P", "Q"}));
+  ASSERT_EQ(m.NumFrames(), 2);
+  EXPECT_EQ(m.positions[1][1], Eigen::Vector3d(0.010, 0.011, 0.012));
+  ASSERT_EQ(m.warnings.size(), 1u);
+  const std::string& w = m.warnings[0];
+  for (const char* part : {"virtual.trc:4", "4 marker names for NumMarkers 2", "V1, V2", "ignored"})
+    EXPECT_NE(w.find(part), std::string::npos) << w;
+}
+
+// Extra names that are not in the X/Y/Z column layout: which ones have data is ambiguous,
+// so the file is refused, naming the names line.
+TEST(TrcTest, ExtraMarkerNamesOutsideTheColumnLayoutAreRefused) {
+  std::istringstream in(std::string(kHead) + "100\t100\t1\t2\tmm\t100\t1\t1\n" +
+                        "Frame#\tTime\tP\tV1\tQ\tV2\n"
+                        "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+                        "1\t0\t1\t2\t3\t4\t5\t6\n");
+  ExpectMocapError([&] { ParseTrc(in, "ambiguous.trc"); },
+                   {"ambiguous.trc:4", "4 marker names", "'V1' is not above column X2", "cannot tell"});
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // independent transform-chain calculation written here from the file's numbers.
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -177,7 +179,8 @@ TEST(OsimReader, BadInputNamesFileAndLine) {
 }
 
 TEST(UrdfReader, TwoLinkArmForwardKinematicsMatchesClosedForm) {
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/two_link.urdf";
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "two_link.urdf";
   std::ofstream(path) << R"(<?xml version="1.0"?>
 <robot name="arm">
   <link name="base"/>

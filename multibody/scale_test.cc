@@ -1,6 +1,8 @@
 // Scaling, marker placement and the .osim writer.
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -50,9 +52,10 @@ TEST(Scale, RecoversKnownSegmentFactorsAndPlacesMarkers) {
 }
 
 TEST(OsimWriter, WrittenModelReadsBackWithIdenticalKinematics) {
+  const cosim::test::ScratchDir scratch;
   for (const char* file : {"Wu_Shoulder_Model_via_points.osim", "subject1_abdbonepin.osim"}) {
     const Model m = ReadOsim(kData + file, false);
-    const std::string out = std::string(COSIM_BINARY_DIR) + "/roundtrip_" + file;
+    const std::string out = scratch / (std::string("roundtrip_") + file);
     WriteOsim(m, out);
     const Model back = ReadOsim(out, false);
     ASSERT_EQ(back.markers.size(), m.markers.size());

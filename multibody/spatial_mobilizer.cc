@@ -1,4 +1,4 @@
-#include "multibody/spatial_mobilizer.h"
+#include "multibody/spatial_mobilizer_internal.h"
 
 #include <cmath>
 

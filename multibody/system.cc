@@ -1,6 +1,6 @@
 #include "multibody/system.h"
 
-#include "multibody/spatial_mobilizer.h"
+#include "multibody/spatial_mobilizer_internal.h"
 #include "multibody/system_internal.h"
 
 #include <cmath>

@@ -6,7 +6,7 @@
 //    OpenSim's SimTK::MobilizedBody::FunctionBased mapping: rotations about the three
 //    (possibly non-orthogonal) axes applied in order, body-fixed, then translations along
 //    the three axes in the parent frame F. Implemented as a MobilizedBody::Custom
-//    (multibody/spatial_mobilizer.h) that evaluates X_FM and H without heap allocation
+//    (multibody/spatial_mobilizer_internal.h) that evaluates X_FM and H without heap allocation
 //    (FunctionBased gave identical results at 1/2.5 of the speed).
 //  - A joint whose transform does not depend on any coordinate: MobilizedBody::Weld.
 //  - ScapulothoracicJoint: massless MobilizedBody::Ellipsoid (abduction, elevation,

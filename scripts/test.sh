@@ -1,9 +1,20 @@
 #!/usr/bin/env bash
 # Runs the whole cosim test suite (builds first via scripts/setup.sh).
 # Exits non-zero on any failure. Extra arguments go to ctest (e.g. -R Ogden).
+# Tests write their scratch files into per-test temporary folders, never into build/:
+# after ctest, any file the tests created or changed in build/ (other than ctest's own
+# Testing/ logs) fails the run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 "$here/scripts/setup.sh"
 cd build
+stamp=$(mktemp)
+trap 'rm -f "$stamp"' EXIT
 ctest --output-on-failure -j "${COSIM_JOBS:-$(nproc)}" "$@"
+left=$(find . -newer "$stamp" -type f -not -path './Testing/*' | head -20)
+if [ -n "$left" ]; then
+  echo "test.sh: the tests left files in build/ (use cosim::test::ScratchDir, tests/cli_test_util.h):" >&2
+  echo "$left" >&2
+  exit 1
+fi

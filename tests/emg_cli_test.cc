@@ -22,7 +22,6 @@ namespace fs = std::filesystem;
 
 using cosim::test::Shell;
 
-std::string OutDir(const std::string& name) { return cosim::test::FreshDir("emg_cli_test", name); }
 
 // fs = 2000 Hz, 4 s; burst of amplitude `amp` on [1, 3] s.
 void WriteBurstCsv(const std::string& path, const std::string& channel, double amp) {
@@ -37,7 +36,8 @@ void WriteBurstCsv(const std::string& path, const std::string& channel, double a
 }
 
 TEST(EmgCliTest, MvcNormalisedEnvelopeOfASinusoidIsTheRatioOfAmplitudes) {
-  const std::string d = OutDir("burst");
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   WriteBurstCsv(d + "/trial.csv", "SUPSP", 0.2e-3);
   WriteBurstCsv(d + "/mvc.csv", "SUPSP", 0.4e-3);
   const std::string cmd = std::string(COSIM_EXE) + " emg process --input " + d +
@@ -64,7 +64,8 @@ TEST(EmgCliTest, MvcNormalisedEnvelopeOfASinusoidIsTheRatioOfAmplitudes) {
 }
 
 TEST(EmgCliTest, MissingChannelIsAnErrorListingTheChannels) {
-  const std::string d = OutDir("missing");
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   WriteBurstCsv(d + "/trial.csv", "SUPSP", 1.0);
   const std::string cmd = std::string(COSIM_EXE) + " emg process --input " + d +
                           "/trial.csv --channels INFSP --out " + d + "/env.sto > " + d +

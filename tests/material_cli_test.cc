@@ -22,14 +22,9 @@ const std::string kExe = COSIM_EXE;
 using cosim::test::Shell;
 using cosim::test::Slurp;
 
-std::string OutDir() {
-  const std::string d = std::string(COSIM_BINARY_DIR) + "/material_cli_test";
-  fs::create_directories(d);
-  return d;
-}
-
 TEST(MaterialCli, ClassicTable1MuscleIsReportedNotStronglyElliptic) {
-  const std::string d = OutDir();
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   const std::string log = d + "/classic.txt", csv = d + "/classic.csv";
   EXPECT_EQ(Shell(kExe + " material check --preset muscle --csv " + csv + " > " + log + " 2>&1"), 3);
   const std::string out = Slurp(log);
@@ -49,7 +44,8 @@ TEST(MaterialCli, ClassicTable1MuscleIsReportedNotStronglyElliptic) {
 }
 
 TEST(MaterialCli, ProblemFileMaterialsAreChecked) {
-  const std::string d = OutDir();
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   const std::string log = d + "/problem.txt";
   EXPECT_EQ(Shell(kExe + " material check --problem " + kSource + "/examples/uniaxial_block.xml --from 0.3 --to 3 > " +
                   log + " 2>&1"),
@@ -60,7 +56,8 @@ TEST(MaterialCli, ProblemFileMaterialsAreChecked) {
 }
 
 TEST(MaterialCli, BadOptionsAreUsageErrors) {
-  const std::string d = OutDir();
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   EXPECT_EQ(Shell(kExe + " material check --preset bone > " + d + "/bad1.txt 2>&1"), 2);
   EXPECT_NE(Slurp(d + "/bad1.txt").find("'bone' is not muscle, tendon or aponeurosis"), std::string::npos);
   EXPECT_EQ(Shell(kExe + " material check --preset muscle --ogden-convention ansys > " + d + "/bad2.txt 2>&1"), 2);

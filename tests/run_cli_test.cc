@@ -26,7 +26,6 @@ const std::string kExe = COSIM_EXE;
 using cosim::test::Shell;
 using cosim::test::Slurp;
 
-std::string OutDir(const std::string& name) { return cosim::test::FreshDir("run_cli_test", name); }
 
 std::vector<double> LastCsvRow(const std::string& path) {
   std::ifstream in(path);
@@ -47,7 +46,8 @@ double ClosedFormForce(double mu, double K, double l, double A0) {
 }
 
 TEST(RunCliTest, UniaxialExampleGivesTheClosedFormReaction) {
-  const std::string out = OutDir("uniaxial");
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch.path();
   const int rc = Shell(kExe + " run " + kSource + "/examples/uniaxial_block.xml --out " + out +
                      " --threads 1 > " + out + "/stdout.txt 2> " + out + "/stderr.txt");
   ASSERT_EQ(rc, 0) << Slurp(out + "/stderr.txt");
@@ -67,7 +67,8 @@ TEST(RunCliTest, UniaxialExampleGivesTheClosedFormReaction) {
 }
 
 TEST(RunCliTest, BadFileExitsNonZeroNamingTheLine) {
-  const std::string out = OutDir("bad");
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch.path();
   const std::string file = out + "/bad.xml";
   std::ofstream(file) << "<cosim_problem version=\"1\">\n"
                          "  <generate type=\"box\"/>\n"
@@ -86,7 +87,8 @@ TEST(RunCliTest, BadFileExitsNonZeroNamingTheLine) {
 }
 
 TEST(RunCliTest, SolverFailureExitsOneAndKeepsTheLastConvergedOutput) {
-  const std::string out = OutDir("crush");
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch.path();
   const std::string file = out + "/crush.xml";
   // Pull one corner of a Tet4 cube through the clamped face x = 0: the tet
   // made of that corner and three clamped nodes must invert.
@@ -123,7 +125,8 @@ TEST(RunCliTest, SolverFailureExitsOneAndKeepsTheLastConvergedOutput) {
 }
 
 TEST(RunCliTest, FebExampleWritesFebioLogfiles) {
-  const std::string out = OutDir("feb");
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch.path();
   const int rc = Shell(kExe + " run " + kSource + "/examples/uniaxial_block.feb --out " + out +
                      " --quiet > " + out + "/stdout.txt 2> " + out + "/stderr.txt");
   ASSERT_EQ(rc, 0) << Slurp(out + "/stderr.txt");

@@ -26,12 +26,6 @@ namespace {
 
 const std::string kModelDir = std::string(COSIM_SOURCE_DIR) + "/models/shoulder";
 
-std::string TempDir(const std::string& tag) {
-  std::string t = (std::filesystem::temp_directory_path() / ("cosim_" + tag + "_XXXXXX")).string();
-  if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-  return t;
-}
-
 // One build, several checks (ctest runs every TEST in its own process, so a
 // fixture would rebuild the model once per test).
 struct Built {
@@ -110,7 +104,8 @@ void ValidElementsAndStressFreeAtQref(const Built& b) {
 }
 
 TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressFree) {
-  Built b{new std::string(TempDir("shoulder_coarse")), nullptr};
+  const test::ScratchDir scratch;
+  Built b{new std::string(scratch.path()), nullptr};
   const meshing::ModelConfig c = meshing::ReadModelConfig(kModelDir + "/shoulder_model.xml");
   meshing::BuildOptions o;
   o.resolution = "coarse";
@@ -133,13 +128,13 @@ TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressF
     SCOPED_TRACE("valid elements, stress-free at q_ref");
     ValidElementsAndStressFreeAtQref(b);
   }
-  std::filesystem::remove_all(*b.dir_);
   delete b.dir_;
   delete b.result_;
 }
 
 TEST(ShoulderModelInput, BadInputNamesTheFile) {
-  const std::string d = TempDir("shoulder_bad");
+  const test::ScratchDir scratch;
+  const std::string d = scratch.path();
   // A model whose muscle surface is missing.
   std::string xml = test::Slurp(kModelDir + "/shoulder_model.xml");
   const std::string from = "surfaces/supraspinatus_r.obj";
@@ -191,7 +186,6 @@ TEST(ShoulderModelInput, BadInputNamesTheFile) {
             1);
   EXPECT_NE(test::Slurp(d + "/log.txt").find("no_such_muscle.obj"), std::string::npos);
   EXPECT_EQ(test::Shell(std::string(COSIM_EXE) + " model build > /dev/null 2>&1"), 2);
-  std::filesystem::remove_all(d);
 }
 
 }  // namespace

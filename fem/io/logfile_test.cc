@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 namespace cosim::fem::io {
 namespace {
 
@@ -20,7 +22,8 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(LogfileTest, WritesFebioDataRecordText) {
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/logfile_test_out";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "logfile_test_out";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   LogRecord disp;
@@ -70,7 +73,8 @@ TEST(LogfileTest, KnownVariablesAreFebioNames) {
 }
 
 TEST(LogfileTest, NonFiniteValueIsAnErrorNotWritten) {
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/logfile_test_nan";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "logfile_test_nan";
   std::filesystem::create_directories(dir);
   LogRecord r;
   r.data = {"ux"};

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 #include "fem/io/problem.h"
 #include "fem/io/problem_run.h"
 #include "fem/reference_solutions.h"
@@ -50,7 +52,8 @@ TEST(ProblemContactTest, RigidPlateCompressionMatchesUniaxialClosedForm) {
       "plate.xml", "");
   ASSERT_EQ(p.rigid_surfaces.size(), 1u);
   ASSERT_EQ(p.contact_pairs.size(), 1u);
-  const std::string out = std::string(COSIM_BINARY_DIR) + "/problem_contact_test";
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch / "problem_contact_test";
   fs::remove_all(out);
   RunOptions opt;
   opt.out_dir = out;

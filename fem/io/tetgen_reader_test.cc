@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 #include "fem/io/io_test_util.h"
 #include "fem/io/text_scanner.h"
 
@@ -73,8 +75,7 @@ TEST(TetgenReaderTest, SecondOrderOutputIsReorderedToVtk) {
 class TetgenBadInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::string(COSIM_BINARY_DIR) + "/tetgen_bad";
-    std::filesystem::create_directories(dir_);
+    dir_ = scratch_.path();
     node_ = ReadFileBytes(TestData("tetgen_box.node"));
     ele_ = ReadFileBytes(TestData("tetgen_box.ele"));
     face_ = ReadFileBytes(TestData("tetgen_box.face"));
@@ -92,6 +93,7 @@ class TetgenBadInput : public ::testing::Test {
     for (int i = 1; std::getline(in, l); ++i) out += (i == line ? with : l) + "\n";
     return out;
   }
+  cosim::test::ScratchDir scratch_;
   std::string dir_, node_, ele_, face_;
 };
 

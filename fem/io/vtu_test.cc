@@ -5,6 +5,8 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+
+#include "tests/cli_test_util.h"
 #include <tinyxml2.h>
 
 #include "fem/io/io_test_util.h"
@@ -194,7 +196,8 @@ TEST(VtuWriterTest, RoundTripKeepsMeshAndFieldsExactly) {
   for (int i = 0; i < m.NumNodes(); ++i) u.row(i) = Eigen::Vector3d(0.1 * i, -std::exp(-i), 1.0 / 3.0);
   const std::vector<Field> pf = {{"pressure", 1, std::vector<double>(m.NumNodes(), M_PI)}};
   const std::vector<Field> cf = CellFields(m.NumElements());
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/vtu_roundtrip";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "vtu_roundtrip";
   std::filesystem::create_directories(dir);
   for (VtuFormat format : {VtuFormat::kAppendedRaw, VtuFormat::kBinary, VtuFormat::kBinaryZlib, VtuFormat::kAscii}) {
     SCOPED_TRACE(static_cast<int>(format));
@@ -233,7 +236,8 @@ TEST(VtuWriterTest, NanIsRefusedAndNamed) {
   const Mesh m = CubeMesh();
   std::vector<Field> cf = CellFields(m.NumElements());
   cf[1].values[4 * 6 + 2] = std::numeric_limits<double>::quiet_NaN();
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/vtu_nan.vtu";
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "vtu_nan.vtu";
   std::filesystem::remove(path);
   try {
     WriteVtu(path, m, Eigen::MatrixXd(), {}, cf);
@@ -253,7 +257,8 @@ TEST(VtuWriterTest, NanIsRefusedAndNamed) {
 
 TEST(VtuWriterTest, SeriesRewritesAValidPvdAfterEveryStep) {
   const Mesh m = CubeMesh();
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/vtu_series";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "vtu_series";
   std::filesystem::remove_all(dir);
   VtuSeriesWriter w(dir, "run");
   const double times[3] = {0.0, 0.004, 0.0125};

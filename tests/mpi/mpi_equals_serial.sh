@@ -4,9 +4,15 @@
 # processes (PETSc: MUMPS, and CG + GAMG), comparing the final reaction to a
 # relative 1e-8 (the solver tolerances are 1e-8 to 1e-10).
 # Usage: mpi_equals_serial.sh COSIM_EXE SOURCE_DIR WORK_DIR NPROCS
+# WORK_DIR "tmp": a fresh folder under $TMPDIR (or /tmp), removed when the test passes.
 set -euo pipefail
 exe=$1 src=$2 work=$3 np=$4
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+remove_work=0
+if [ "$work" = tmp ]; then
+  work=$(mktemp -d "${TMPDIR:-/tmp}/cosim_mpi_np${np}_XXXXXX")
+  remove_work=1
+fi
 rm -rf "$work" && mkdir -p "$work"
 compare() {  # compare the last rows of two reaction CSVs, every column
   awk -F, -v tol=1e-8 'NR==FNR {if ($0 !~ /^#|^time/) a=$0; next} $0 !~ /^#|^time/ {b=$0}
@@ -30,3 +36,5 @@ mpirun -np "$np" "$exe" run "$src/examples/contact/sphere_indentation.xml" --out
 for f in "$work"/contact_serial/reactions_*.csv; do
   compare "$f" "$work/contact_np/$(basename "$f")"
 done
+[ "$remove_work" = 1 ] && rm -rf "$work"
+exit 0
