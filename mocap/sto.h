@@ -58,8 +58,10 @@ Table ReadSto(const std::string& path);
 Table ParseSto(std::istream& in, const std::string& source_name);
 
 // Writes `t` in OpenSim Storage format (see above). Throws MocapError if the file cannot be
-// written, data.rows() != time.size(), data.cols() != labels.size(), or a label is empty or
-// contains a tab / newline (spaces are allowed: the label line is tab separated).
+// written (nothing is left then: mocap/file_output.h), data.rows() != time.size(),
+// data.cols() != labels.size(), a value or time is not finite (naming column and row: no NaN
+// is ever written), or a label is empty or contains a tab / newline (spaces are allowed:
+// the label line is tab separated).
 void WriteSto(const std::string& path, const Table& t);
 
 }  // namespace cosim::mocap

@@ -169,8 +169,10 @@ MarkerTrajectories ParseTrc(std::istream& in, const std::string& source) {
   // NumFrames is not enforced: OpenSim's own test data (abdbonepin.trc: NumFrames 3514,
   // 1991 rows) disagrees with it and OpenSim reads the rows present. A file without any
   // data row is an error.
-  (void)num_frames;
   if (m.time_s.empty()) Fail(source, line_no, "no data rows (NumFrames is " + std::to_string(num_frames) + ")");
+  if (static_cast<long long>(m.time_s.size()) != num_frames)
+    m.warnings.push_back("TRC " + source + ":3: NumFrames is " + std::to_string(num_frames) + " but the file has " +
+                         std::to_string(m.time_s.size()) + " data rows; the rows present are read");
   return m;
 }
 

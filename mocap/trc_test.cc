@@ -42,6 +42,9 @@ TEST(TrcTest, ReadsOpenSimAbdbonepinWhoseNumFramesDisagreesWithItsRows) {
   const MarkerTrajectories m = ReadTrc(kData + "abdbonepin_first200.trc");
   EXPECT_EQ(m.NumFrames(), 200);
   EXPECT_EQ(m.NumMarkers(), 11);
+  // The header says 3514 frames (the file this excerpt was cut from has 1991): reported.
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_NE(m.warnings[0].find(":3: NumFrames is 3514 but the file has 200 data rows"), std::string::npos) << m.warnings[0];
   EXPECT_EQ(m.rate_hz, 100.0);
   EXPECT_EQ(m.names[0], "gu");
   EXPECT_EQ(m.names[10], "ijc");

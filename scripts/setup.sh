@@ -22,6 +22,7 @@ packages=(
   openmpi-bin              # mpirun: distributed runs and their tests
   libgtest-dev googletest  # tests
   libbenchmark-dev         # benchmarks
+  clang-14 libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (fuzz/, the CI smoke run): -fsanitize=fuzzer needs clang
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -36,6 +37,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs="${COSIM_JOBS:-$(nproc)}"
+# Paths relative to the checkout in ccache's keys: a clone in another folder (CI) reuses the cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
 echo "setup: build ready in $here/build (CLI: build/cosim)"

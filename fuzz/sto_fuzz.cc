@@ -1,0 +1,14 @@
+// MOT / STO reader (mocap/sto.h): every input parses or throws cosim::mocap::MocapError.
+#include <sstream>
+
+#include "fuzz/fuzz_util.h"
+#include "mocap/sto.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::istringstream in(std::string(cosim::fuzz::AsText(data, size)));
+  try {
+    cosim::fuzz::Consume(cosim::mocap::ParseSto(in, "fuzz.sto"));
+  } catch (const cosim::mocap::MocapError&) {
+  }
+  return 0;
+}
