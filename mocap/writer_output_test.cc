@@ -2,9 +2,6 @@
 // an output that cannot be written completely (folder missing or not writable, read-only
 // file system, disk full) is an error naming the path and the reason, with no partial file
 // left under the final name (writes go to a temporary file renamed into place).
-#include <sys/mount.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -131,35 +128,21 @@ TEST(WriterOutput, FailedRewriteKeepsThePreviousFile) {
 
 // A real tmpfs: 64 kB (disk full) and read-only. Needs root with mount rights; skipped with
 // a message otherwise.
-class TmpfsTest : public ::testing::Test {
- protected:
-  bool Mount(const std::string& options) {
-    dir_ = scratch_.Sub("mnt");
-    if (::mount("tmpfs", dir_.c_str(), "tmpfs", 0, options.c_str()) != 0) return false;
-    mounted_ = true;
-    return true;
-  }
-  void TearDown() override {
-    if (mounted_) ::umount(dir_.c_str());
-  }
-  cosim::test::ScratchDir scratch_;
-  std::string dir_;
-  bool mounted_ = false;
-};
-
-TEST_F(TmpfsTest, DiskFullIsAnErrorAndLeavesNoPartialFile) {
-  if (!Mount("size=64k")) GTEST_SKIP() << "cannot mount a 64 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+TEST(WriterOutput, DiskFullIsAnErrorAndLeavesNoPartialFile) {
+  const cosim::test::TmpfsMount fs("size=64k");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a 64 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
   const Table big = SmallTable(20000);  // about 600 kB of text
-  ExpectMocapError([&] { WriteSto(dir_ + "/big.sto", big); }, {"big.sto", "No space left on device"});
-  ExpectOnlyFiles(dir_, {});
-  WriteSto(dir_ + "/small.sto", SmallTable());  // and the space is free again
-  ExpectOnlyFiles(dir_, {"small.sto"});
+  ExpectMocapError([&] { WriteSto(fs / "big.sto", big); }, {"big.sto", "No space left on device"});
+  ExpectOnlyFiles(fs.path(), {});
+  WriteSto(fs / "small.sto", SmallTable());  // and the space is free again
+  ExpectOnlyFiles(fs.path(), {"small.sto"});
 }
 
-TEST_F(TmpfsTest, ReadOnlyFileSystemIsAnError) {
-  if (!Mount("size=64k,ro")) GTEST_SKIP() << "cannot mount a read-only tmpfs here (needs root with CAP_SYS_ADMIN)";
-  ExpectMocapError([&] { WriteTrc(dir_ + "/m.trc", SmallMarkers()); }, {"m.trc", "Read-only file system"});
-  ExpectOnlyFiles(dir_, {});
+TEST(WriterOutput, ReadOnlyFileSystemIsAnError) {
+  const cosim::test::TmpfsMount fs("size=64k,ro");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a read-only tmpfs here (needs root with CAP_SYS_ADMIN)";
+  ExpectMocapError([&] { WriteTrc(fs / "m.trc", SmallMarkers()); }, {"m.trc", "Read-only file system"});
+  ExpectOnlyFiles(fs.path(), {});
 }
 
 }  // namespace

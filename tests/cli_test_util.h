@@ -3,6 +3,7 @@
 #pragma once
 
 #include <stdlib.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -58,6 +59,30 @@ class ScratchDir {
 
  private:
   std::string path_;
+};
+
+// A small tmpfs mounted on a fresh folder (for disk-full and read-only tests): needs root
+// with mount rights; mounted() is false otherwise (tests then GTEST_SKIP with a message).
+// Unmounted when the object goes out of scope.
+class TmpfsMount {
+ public:
+  // `options`: e.g. "size=64k" or "size=64k,ro".
+  explicit TmpfsMount(const std::string& options) : dir_(scratch_.Sub("mnt")) {
+    mounted_ = ::mount("tmpfs", dir_.c_str(), "tmpfs", 0, options.c_str()) == 0;
+  }
+  ~TmpfsMount() {
+    if (mounted_) ::umount(dir_.c_str());
+  }
+  TmpfsMount(const TmpfsMount&) = delete;
+  TmpfsMount& operator=(const TmpfsMount&) = delete;
+  bool mounted() const { return mounted_; }
+  const std::string& path() const { return dir_; }
+  std::string operator/(const std::string& name) const { return dir_ + "/" + name; }
+
+ private:
+  ScratchDir scratch_;
+  std::string dir_;
+  bool mounted_ = false;
 };
 
 // The whole file ("" if it cannot be read).
