@@ -1,8 +1,10 @@
 #include "fem/io/logfile.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -110,8 +112,12 @@ void LogfileWriter::Write(int step, double time, const Evaluator& value) {
     out << ss.str();
   }
   for (size_t i = 0; i < streams_.size(); ++i) {
+    errno = 0;
     *streams_[i].out << text[i].str();
     streams_[i].out->flush();
+    if (!*streams_[i].out)  // disk full, I/O error: an error, not a silently short logfile
+      throw std::runtime_error(streams_[i].path + ": write failed at step " + std::to_string(step) + ": " +
+                               std::strerror(errno ? errno : EIO));
   }
 }
 

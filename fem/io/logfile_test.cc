@@ -84,5 +84,23 @@ TEST(LogfileTest, NonFiniteValueIsAnErrorNotWritten) {
                std::runtime_error);
 }
 
+// A full disk is an error naming the file and the step, not a silently short logfile.
+TEST(LogfileTest, DiskFullIsAnError) {
+  const cosim::test::TmpfsMount fs("size=64k");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a 64 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+  LogRecord r;
+  r.data = {"ux", "uy", "uz"};
+  r.file = "u.txt";
+  LogfileWriter w({r}, fs.path(), "", {}, {}, 2000, 0);  // about 60 kB per step
+  try {
+    for (int step = 1; step <= 20; ++step)
+      w.Write(step, 0.1 * step, [](LogRecord::Kind, int i, const std::string&) { return 1.0 + i; });
+    ADD_FAILURE() << "no error on a full disk";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(fs / "u.txt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("write failed at step"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace cosim::fem::io

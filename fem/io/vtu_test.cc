@@ -13,6 +13,7 @@
 #include "fem/io/text_scanner.h"
 #include "fem/io/vtu_reader.h"
 #include "fem/io/vtu_writer.h"
+#include "fem/mesh_gen.h"
 
 namespace cosim::fem::io {
 namespace {
@@ -253,6 +254,20 @@ TEST(VtuWriterTest, NanIsRefusedAndNamed) {
   EXPECT_THROW(WriteVtu(path, m, u, {}, {}), std::invalid_argument);
   EXPECT_THROW(WriteVtu(path, m, Eigen::MatrixXd::Zero(3, 3), {}, {}), std::invalid_argument);
   EXPECT_THROW(WriteVtu(path, m, Eigen::MatrixXd(), {{"short", 3, {1.0}}}, {}), std::invalid_argument);
+}
+
+// A full disk is an error, and neither a partial VTU nor the temporary file is left.
+TEST(VtuWriterTest, DiskFullIsAnErrorAndLeavesNoFile) {
+  const cosim::test::TmpfsMount fs("size=64k");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a 64 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+  const Mesh m = UpgradeToTet10(MakeBox(6, 6, 6, 1, 1, 1));  // a few hundred kB in ascii
+  try {
+    WriteVtu(fs / "big.vtu", m, Eigen::MatrixXd(), {}, {}, VtuFormat::kAscii);
+    ADD_FAILURE() << "no error on a full disk";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.vtu: write failed"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(fs.path()));
 }
 
 TEST(VtuWriterTest, SeriesRewritesAValidPvdAfterEveryStep) {

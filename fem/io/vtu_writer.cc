@@ -1,5 +1,6 @@
 #include "fem/io/vtu_writer.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -135,16 +136,25 @@ void CheckFinite(const std::string& path, const std::string& what, const char* i
 // Writes `path` via a temporary file renamed into place; `body` streams the content.
 void WriteAtomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
   const std::string tmp = path + ".tmp";
+  auto fail = [&](const std::string& what) {  // leaves neither a partial file nor the temporary
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error(path + ": " + what);
+  };
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    if (!out) fail(std::string("cannot open for writing: ") + std::strerror(errno ? errno : EACCES));
     body(out);
+    errno = 0;
     out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed (disk full?)");
+    if (!out) fail(std::string("write failed: ") + std::strerror(errno ? errno : EIO));
+    out.close();
+    if (!out) fail(std::string("write failed on close: ") + std::strerror(errno ? errno : EIO));
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot rename " + tmp + ": " + ec.message());
+  if (ec) fail("cannot rename " + tmp + ": " + ec.message());
 }
 
 }  // namespace
