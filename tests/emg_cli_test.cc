@@ -79,4 +79,27 @@ TEST(EmgCliTest, MissingChannelIsAnErrorListingTheChannels) {
   EXPECT_FALSE(fs::exists(d + "/env.sto"));
 }
 
+// An output that cannot be written (its folder is a file here; a full or read-only disk
+// gives the same path) is exit 1 with the path and the reason, and nothing is written.
+TEST(EmgCliTest, UnwritableOutputExitsOneNamingThePath) {
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
+  WriteBurstCsv(d + "/trial.csv", "SUPSP", 1.0);
+  std::ofstream(d + "/file") << "x";
+  const std::string cmd = std::string(COSIM_EXE) + " emg process --input " + d + "/trial.csv --channels SUPSP --out " +
+                          d + "/file/env.sto > " + d + "/log.txt 2>&1";
+  EXPECT_EQ(Shell(cmd), 1);
+  const std::string log = cosim::test::Slurp(d + "/log.txt");
+  EXPECT_NE(log.find("file/env.sto"), std::string::npos) << log;
+  EXPECT_NE(log.find("Not a directory"), std::string::npos) << log;
+  const cosim::test::TmpfsMount full("size=16k");
+  if (!full.mounted()) GTEST_SKIP() << "cannot mount a 16 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+  const std::string cmd2 = std::string(COSIM_EXE) + " emg process --input " + d + "/trial.csv --channels SUPSP --out " +
+                           (full / "env.sto") + " > " + d + "/log2.txt 2>&1";
+  EXPECT_EQ(Shell(cmd2), 1);
+  const std::string log2 = cosim::test::Slurp(d + "/log2.txt");
+  EXPECT_NE(log2.find("No space left on device"), std::string::npos) << log2;
+  EXPECT_TRUE(fs::is_empty(full.path()));
+}
+
 }  // namespace
