@@ -160,7 +160,7 @@ else()
   target_include_directories(cosim_multibody PUBLIC ${urdfdom_INCLUDE_DIRS})
 endif()
 cosim_add_module(emg emg DEPS cosim_mocap Eigen3::Eigen tinyxml2::tinyxml2)
-cosim_add_module(experiments experiments DEPS cosim_fem cosim_fem_io cosim_emg tinyxml2::tinyxml2)
+cosim_add_module(experiments experiments DEPS cosim_fem cosim_fem_io cosim_emg cosim_mocap tinyxml2::tinyxml2)
 # SUNDIALS is linked statically and before Simbody: libSimTKmath exports its own copy of
 # SUNDIALS 2.x N_Vector functions (bundled CPodes) that would otherwise interpose on
 # SUNDIALS 6's (N_VNew_Serial etc. -> wrong struct layout -> NULL solver / crash). Static

@@ -18,6 +18,7 @@
 #include "experiments/force_length.h"
 #include "experiments/muscle_geometry.h"
 #include "experiments/transverse.h"
+#include "mocap/file_output.h"
 
 namespace cosim::cli {
 namespace {
@@ -222,9 +223,9 @@ int ForceLength(const Options& o, const experiments::ExperimentFile& file) {
   std::fflush(stdout);
   std::string s2 = "";
   if (file.has_cylinder) s2 = Cylinder(o, file, tau_max, stretches);
-  std::ofstream f(o.out + "/summary.txt");
-  f << head.str() << s1 << s2;
-  if (!f) throw std::runtime_error("cannot write " + o.out + "/summary.txt");
+  // Checked and atomic: a full disk is an error (exit 1), not a short summary.
+  mocap::WriteFileAtomically(o.out + "/summary.txt", "summary",
+                             [&](std::ostream& f) { f << head.str() << s1 << s2; });
   // 3: results written, but some stretches did not converge (listed in summary.txt).
   return spindle.failed_stretches.empty() ? 0 : 3;
 }
@@ -288,9 +289,8 @@ int Transverse(const Options& o, const experiments::ExperimentFile& file) {
   }
   for (const std::string& n : r.notes) s << "  " << n << "\n";
   std::printf("%s", s.str().c_str());
-  std::ofstream f(o.out + "/summary.txt");
-  f << head.str() << progress.str() << s.str();
-  if (!f) throw std::runtime_error("cannot write " + o.out + "/summary.txt");
+  mocap::WriteFileAtomically(o.out + "/summary.txt", "summary",
+                             [&](std::ostream& f) { f << head.str() << progress.str() << s.str(); });
   // 3: results written, but some loads did not converge (listed in summary.txt).
   return r.notes.empty() ? 0 : 3;
 }

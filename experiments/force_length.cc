@@ -9,8 +9,10 @@
 #include <stdexcept>
 
 #include "emg/svg_plot.h"
+#include "experiments/csv_output.h"
 #include "fem/ellipticity.h"
 #include "fem/solver.h"
+#include "mocap/file_output.h"
 
 namespace cosim::experiments {
 namespace {
@@ -132,10 +134,14 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
 
   ForceLengthResult res;
   const auto t0 = std::chrono::steady_clock::now();
+  std::size_t logged = 0;
   auto log_point = [&](double l, double p, double t) {
     if (!setup.point_log) return;
+    // A non-finite force throws here: the callers turn it into a failed point (a note).
+    CheckFiniteRow("the point log", "stretch,passive_N,total_N", logged, {l, p, t});
     *setup.point_log << std::setprecision(10) << l << ',' << p << ',' << t << '\n';
     setup.point_log->flush();
+    ++logged;
   };
   std::string why[4];
   std::vector<fem::State> sd, su;  // passive states at each target (dynamic activation)
@@ -185,6 +191,7 @@ ForceLengthResult RunForceLength(const ForceLengthSetup& setup, const std::vecto
       try {
         const ForceLengthPoint q = RunIsometricPoint(setup, l);
         p = q.passive, t = q.total;
+        if (!std::isfinite(p) || !std::isfinite(t)) throw std::runtime_error("non-finite force");
         log_point(l, p, t);
         std::ostringstream s;
         s << "stretch " << l << ": from the stretch-then-activate fallback run";
@@ -341,16 +348,21 @@ double CeinmsPassiveForceLength(double l) {
 }
 
 void WriteForceLengthCsv(const std::string& path, const ForceLengthResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f << "stretch,passive_N,total_N,active_N,active_normalised,passive_normalised,ceinms_active,"
-       "ceinms_passive\n";
-  f << std::setprecision(8);
-  for (const ForceLengthPoint& p : r.points)
-    f << p.stretch << ',' << p.passive << ',' << p.total << ',' << p.active << ',' << p.normalised
-      << ',' << p.passive_normalised << ',' << CeinmsActiveForceLength(p.stretch) << ','
-      << CeinmsPassiveForceLength(p.stretch) << '\n';
-  if (!f) throw std::runtime_error("error writing " + path);
+  const std::string header =
+      "stretch,passive_N,total_N,active_N,active_normalised,passive_normalised,ceinms_active,ceinms_passive";
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const ForceLengthPoint& p = r.points[i];
+    CheckFiniteRow(path, header, i,
+                   {p.stretch, p.passive, p.total, p.active, p.normalised, p.passive_normalised,
+                    CeinmsActiveForceLength(p.stretch), CeinmsPassiveForceLength(p.stretch)});
+  }
+  mocap::WriteFileAtomically(path, "CSV", [&](std::ostream& f) {
+    f << header << '\n' << std::setprecision(8);
+    for (const ForceLengthPoint& p : r.points)
+      f << p.stretch << ',' << p.passive << ',' << p.total << ',' << p.active << ',' << p.normalised << ','
+        << p.passive_normalised << ',' << CeinmsActiveForceLength(p.stretch) << ','
+        << CeinmsPassiveForceLength(p.stretch) << '\n';
+  });
 }
 
 void WriteForceLengthPlot(const std::string& path, const ForceLengthResult& r, const std::string& title) {

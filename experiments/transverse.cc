@@ -10,9 +10,11 @@
 #include <stdexcept>
 
 #include "emg/svg_plot.h"
+#include "experiments/csv_output.h"
 #include "fem/contact.h"
 #include "fem/pilot_contact.h"
 #include "fem/solver.h"
+#include "mocap/file_output.h"
 
 namespace cosim::experiments {
 namespace {
@@ -20,7 +22,10 @@ namespace {
 constexpr const char* kTransverseCsvHeader =
     "load_fraction,load_N,indentation_mm,passive_N,f_loaded_N,dF,lift_mm,contact_force_N,max_penetration_mm";
 
-void WriteTransverseRow(std::ostream& f, const TransversePoint& p) {
+void WriteTransverseRow(std::ostream& f, const TransversePoint& p, const std::string& path, std::size_t row) {
+  CheckFiniteRow(path, kTransverseCsvHeader, row,
+                 {p.load_fraction, p.load, p.indentation, p.passive_force, p.f_loaded, p.dF, p.lift,
+                  p.contact_force, p.max_penetration});
   f << std::setprecision(8) << p.load_fraction << ',' << p.load << ',' << p.indentation << ','
     << p.passive_force << ',' << p.f_loaded << ',' << p.dF << ',' << p.lift << ',' << p.contact_force
     << ',' << p.max_penetration << '\n';
@@ -219,9 +224,13 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
         << a.steps << " dynamic steps, settled after " << a.settle_time << " s"
         << (a.polished ? ", polished" : ", NOT polished") << ")";
       Say(s, o.str());
+      // A non-finite result is a failed point (a note below), never a row of the CSVs.
+      CheckFiniteRow("load point", kTransverseCsvHeader, res.points.size(),
+                     {pt.load_fraction, pt.load, pt.indentation, pt.passive_force, pt.f_loaded, pt.dF, pt.lift,
+                      pt.contact_force, pt.max_penetration});
       res.points.push_back(pt);
       if (s.point_log) {
-        WriteTransverseRow(*s.point_log, pt);
+        WriteTransverseRow(*s.point_log, pt, "the point log", res.points.size() - 1);
         s.point_log->flush();
       }
     } catch (const std::exception& e) {
@@ -236,13 +245,13 @@ TransverseResult RunTransverse(const TransverseSetup& s) {
 }
 
 void WriteTransverseCsv(const std::string& path, const TransverseResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f << std::setprecision(8);
-  f << "# F_iso = " << r.f_iso << " N (fully activated, no indenter)\n";
-  f << kTransverseCsvHeader << '\n';
-  for (const TransversePoint& p : r.points) WriteTransverseRow(f, p);
-  if (!f) throw std::runtime_error("error writing " + path);
+  CheckFiniteRow(path, "F_iso", 0, {r.f_iso});
+  mocap::WriteFileAtomically(path, "CSV", [&](std::ostream& f) {
+    f << std::setprecision(8);
+    f << "# F_iso = " << r.f_iso << " N (fully activated, no indenter)\n";
+    f << kTransverseCsvHeader << '\n';
+    for (std::size_t i = 0; i < r.points.size(); ++i) WriteTransverseRow(f, r.points[i], path, i);
+  });
 }
 
 void WriteTransversePlots(const std::string& df_path, const std::string& lift_path,
