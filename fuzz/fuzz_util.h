@@ -14,6 +14,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace cosim::fuzz {
 
@@ -24,15 +25,23 @@ inline std::string_view AsText(const std::uint8_t* data, std::size_t size) {
 // For the readers that only take a path: writes the input to
 // <tmp>/cosim_fuzz_<pid>/input<extension> (the same file for every input of a process) and
 // returns that path. The folder is empty apart from this file, so a reader that resolves
-// relative paths (mesh or surface files) finds nothing next to it.
+// relative paths (mesh or surface files) finds nothing next to it. It is removed when the
+// process exits normally (libFuzzer's -max_total_time / -runs end), so runs leave no folders
+// in /tmp; after a crash the input is in libFuzzer's artifact anyway.
 inline std::string WriteInputFile(const std::uint8_t* data, std::size_t size, const std::string& extension) {
-  static const std::filesystem::path dir = [] {
-    const std::filesystem::path d =
-        std::filesystem::temp_directory_path() / ("cosim_fuzz_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  const std::string path = (dir / ("input" + extension)).string();
+  struct ScratchFolder {
+    std::filesystem::path path;
+    ScratchFolder()
+        : path(std::filesystem::temp_directory_path() / ("cosim_fuzz_" + std::to_string(::getpid()))) {
+      std::filesystem::create_directories(path);
+    }
+    ~ScratchFolder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const ScratchFolder dir;
+  const std::string path = (dir.path / ("input" + extension)).string();
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
