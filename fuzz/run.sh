@@ -29,6 +29,7 @@ all=(c3d trc sto emg_csv emg_xml gmsh vtu tetgen stl obj vtp problem feb experim
 
 build="${COSIM_FUZZ_BUILD:-build-fuzz}"   # build-asan in CI (scripts/sanitize.sh made it)
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
+export CCACHE_NOHASHDIR=1  # -g objects: do not key on the build folder (build-asan and build-fuzz share)
 cxx="${COSIM_FUZZ_CXX:-clang++-14}"
 cc="${COSIM_FUZZ_CC:-clang-14}"
 command -v "$cxx" >/dev/null || { echo "fuzz: $cxx not found (scripts/setup.sh installs clang-14)" >&2; exit 2; }

@@ -8,10 +8,11 @@
 #   scripts/sanitize.sh              the CI subset (below)
 #   scripts/sanitize.sh fem_tests    other test executables
 # CI subset: the readers and writers (mocap_tests, fem_io_tests, emg_tests), the model
-# readers and kinematics (multibody_tests), the experiment files (experiments_tests
-# ExperimentFile.*) and the FE core unit tests (fem_tests). Not in it: the end-to-end
-# integration_tests (whole solver runs and the CLI, minutes each under ASan), meshing_tests
-# (TetGen model builds) and coupling_tests (CVODE runs), which the normal build runs.
+# readers and kinematics (multibody_tests), the experiment files and CSV writers
+# (experiments_tests ExperimentFile.* ExperimentCsv.*) and the FE core unit tests
+# (fem_tests). Not in it: the end-to-end integration_tests (whole solver runs and the CLI,
+# minutes each under ASan), meshing_tests (TetGen model builds) and coupling_tests (CVODE
+# runs), which the normal build runs.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -19,6 +20,7 @@ targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(mocap_tests fem_io_tests emg_tests multibody_tests experiments_tests fem_tests)
 jobs="${COSIM_JOBS:-$(nproc)}"
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
+export CCACHE_NOHASHDIR=1  # -g objects: do not key on the build folder (build-asan and build-fuzz share)
 if [ ! -f build-asan/CMakeCache.txt ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
     -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DCOSIM_BUILD_FUZZERS=ON \
@@ -32,7 +34,7 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
 for t in "${targets[@]}"; do
   filter="*"
-  [ "$t" = experiments_tests ] && filter="ExperimentFile*"
+  [ "$t" = experiments_tests ] && filter="ExperimentFile*:ExperimentCsv*"
   t0=$(date +%s)
   if (cd build-asan && "./$t" --gtest_filter="$filter" --gtest_brief=1 > "$t.asan.log" 2>&1); then
     echo "sanitize: $t passed ($(( $(date +%s) - t0 )) s)"
