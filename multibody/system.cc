@@ -71,8 +71,8 @@ SkeletonSystem::SkeletonSystem(Model model)
     : model_(std::move(model)), internals_(std::make_unique<SystemInternals>()) {
   SystemInternals& in = *internals_;
   in.system = std::make_unique<SimTK::MultibodySystem>();
-  in.matter = new SimTK::SimbodyMatterSubsystem(*in.system);  // owned by the system
-  SimTK::SimbodyMatterSubsystem* matter_ = in.matter;
+  in.matter = std::make_unique<SimTK::SimbodyMatterSubsystem>(*in.system);
+  SimTK::SimbodyMatterSubsystem* matter_ = in.matter.get();
   std::vector<SimTK::MobilizedBodyIndex>& body_mobod_ = in.body_mobod;
   std::vector<SystemInternals::CoordRef>& coords_ = in.coords;
   const std::string& file = model_.source_path;

@@ -18,7 +18,10 @@ struct SystemInternals {
     int q;  // index within that mobilizer's q's
   };
   std::unique_ptr<SimTK::MultibodySystem> system;
-  SimTK::SimbodyMatterSubsystem* matter = nullptr;  // owned by system
+  // The handle: the system adopts the subsystem itself but not this handle object, which
+  // was leaked when it was a raw `new` (LeakSanitizer, 8 bytes per SkeletonSystem).
+  // Declared after `system`, so it is destroyed first.
+  std::unique_ptr<SimTK::SimbodyMatterSubsystem> matter;
   std::vector<SimTK::MobilizedBodyIndex> body_mobod;  // per Model::bodies entry
   std::vector<CoordRef> coords;
   SimTK::State default_state;  // default coordinates, realized to Position
