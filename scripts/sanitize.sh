@@ -10,7 +10,7 @@
 # CI subset: the readers and writers (mocap_tests, fem_io_tests, emg_tests), the model
 # readers and kinematics (multibody_tests), the experiment files and CSV writers
 # (experiments_tests ExperimentFile.* ExperimentCsv.*) and the FE core unit tests
-# (fem_tests). Not in it: the end-to-end integration_tests (whole solver runs and the CLI,
+# (fem_tests, without the 12 whole-solve tests listed below). Not in it: the end-to-end integration_tests (whole solver runs and the CLI,
 # minutes each under ASan), meshing_tests (TetGen model builds) and coupling_tests (CVODE
 # runs), which the normal build runs.
 set -euo pipefail
@@ -35,6 +35,13 @@ status=0
 for t in "${targets[@]}"; do
   filter="*"
   [ "$t" = experiments_tests ] && filter="ExperimentFile*:ExperimentCsv*"
+  # fem_tests without its dozen whole-solve tests that take over 1 s in Release (together
+  # 80 of its 95 s; under ASan + UBSan at -O1 the full binary ran over 17 min).
+  [ "$t" = fem_tests ] && filter="-Contact.HertzSphereIndentation:CooksMembraneTest.*:*AttachedEnd*:\
+FiberFieldTest.CurvedTubeConvergesToTheExactDirection:SolverTest.TorsionReactionsAreInEquilibrium:\
+Convergence.EnergyCriterionAloneGivesTheAnswer:Contact.NonMatchingPatchTestTransmitsUniformPressure:\
+Contact.TangentMatchesFiniteDifferencesDeformableTwoPass:Contact.StripDraggedAroundRigidCylinderSlides:\
+*DynamicStepLoad*"
   t0=$(date +%s)
   if (cd build-asan && "./$t" --gtest_filter="$filter" --gtest_brief=1 > "$t.asan.log" 2>&1); then
     echo "sanitize: $t passed ($(( $(date +%s) - t0 )) s)"
