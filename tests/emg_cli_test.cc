@@ -22,7 +22,6 @@ namespace fs = std::filesystem;
 
 using cosim::test::Shell;
 
-std::string OutDir(const std::string& name) { return cosim::test::FreshDir("emg_cli_test", name); }
 
 // fs = 2000 Hz, 4 s; burst of amplitude `amp` on [1, 3] s.
 void WriteBurstCsv(const std::string& path, const std::string& channel, double amp) {
@@ -37,7 +36,8 @@ void WriteBurstCsv(const std::string& path, const std::string& channel, double a
 }
 
 TEST(EmgCliTest, MvcNormalisedEnvelopeOfASinusoidIsTheRatioOfAmplitudes) {
-  const std::string d = OutDir("burst");
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   WriteBurstCsv(d + "/trial.csv", "SUPSP", 0.2e-3);
   WriteBurstCsv(d + "/mvc.csv", "SUPSP", 0.4e-3);
   const std::string cmd = std::string(COSIM_EXE) + " emg process --input " + d +
@@ -64,7 +64,8 @@ TEST(EmgCliTest, MvcNormalisedEnvelopeOfASinusoidIsTheRatioOfAmplitudes) {
 }
 
 TEST(EmgCliTest, MissingChannelIsAnErrorListingTheChannels) {
-  const std::string d = OutDir("missing");
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
   WriteBurstCsv(d + "/trial.csv", "SUPSP", 1.0);
   const std::string cmd = std::string(COSIM_EXE) + " emg process --input " + d +
                           "/trial.csv --channels INFSP --out " + d + "/env.sto > " + d +
@@ -76,6 +77,29 @@ TEST(EmgCliTest, MissingChannelIsAnErrorListingTheChannels) {
   EXPECT_NE(ss.str().find("INFSP"), std::string::npos) << ss.str();
   EXPECT_NE(ss.str().find("SUPSP"), std::string::npos) << ss.str();
   EXPECT_FALSE(fs::exists(d + "/env.sto"));
+}
+
+// An output that cannot be written (its folder is a file here; a full or read-only disk
+// gives the same path) is exit 1 with the path and the reason, and nothing is written.
+TEST(EmgCliTest, UnwritableOutputExitsOneNamingThePath) {
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
+  WriteBurstCsv(d + "/trial.csv", "SUPSP", 1.0);
+  std::ofstream(d + "/file") << "x";
+  const std::string cmd = std::string(COSIM_EXE) + " emg process --input " + d + "/trial.csv --channels SUPSP --out " +
+                          d + "/file/env.sto > " + d + "/log.txt 2>&1";
+  EXPECT_EQ(Shell(cmd), 1);
+  const std::string log = cosim::test::Slurp(d + "/log.txt");
+  EXPECT_NE(log.find("file/env.sto"), std::string::npos) << log;
+  EXPECT_NE(log.find("Not a directory"), std::string::npos) << log;
+  const cosim::test::TmpfsMount full("size=16k");
+  if (!full.mounted()) GTEST_SKIP() << "cannot mount a 16 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+  const std::string cmd2 = std::string(COSIM_EXE) + " emg process --input " + d + "/trial.csv --channels SUPSP --out " +
+                           (full / "env.sto") + " > " + d + "/log2.txt 2>&1";
+  EXPECT_EQ(Shell(cmd2), 1);
+  const std::string log2 = cosim::test::Slurp(d + "/log2.txt");
+  EXPECT_NE(log2.find("No space left on device"), std::string::npos) << log2;
+  EXPECT_TRUE(fs::is_empty(full.path()));
 }
 
 }  // namespace

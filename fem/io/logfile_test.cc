@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli_test_util.h"
+
 namespace cosim::fem::io {
 namespace {
 
@@ -20,7 +22,8 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(LogfileTest, WritesFebioDataRecordText) {
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/logfile_test_out";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "logfile_test_out";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   LogRecord disp;
@@ -70,7 +73,8 @@ TEST(LogfileTest, KnownVariablesAreFebioNames) {
 }
 
 TEST(LogfileTest, NonFiniteValueIsAnErrorNotWritten) {
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/logfile_test_nan";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "logfile_test_nan";
   std::filesystem::create_directories(dir);
   LogRecord r;
   r.data = {"ux"};
@@ -78,6 +82,24 @@ TEST(LogfileTest, NonFiniteValueIsAnErrorNotWritten) {
   LogfileWriter w({r}, dir, "", {}, {}, 1, 0);
   EXPECT_THROW(w.Write(1, 1.0, [](LogRecord::Kind, int, const std::string&) { return std::nan(""); }),
                std::runtime_error);
+}
+
+// A full disk is an error naming the file and the step, not a silently short logfile.
+TEST(LogfileTest, DiskFullIsAnError) {
+  const cosim::test::TmpfsMount fs("size=64k");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a 64 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+  LogRecord r;
+  r.data = {"ux", "uy", "uz"};
+  r.file = "u.txt";
+  LogfileWriter w({r}, fs.path(), "", {}, {}, 2000, 0);  // about 60 kB per step
+  try {
+    for (int step = 1; step <= 20; ++step)
+      w.Write(step, 0.1 * step, [](LogRecord::Kind, int i, const std::string&) { return 1.0 + i; });
+    ADD_FAILURE() << "no error on a full disk";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(fs / "u.txt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("write failed at step"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -5,12 +5,15 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+
+#include "tests/cli_test_util.h"
 #include <tinyxml2.h>
 
 #include "fem/io/io_test_util.h"
 #include "fem/io/text_scanner.h"
 #include "fem/io/vtu_reader.h"
 #include "fem/io/vtu_writer.h"
+#include "fem/mesh_gen.h"
 
 namespace cosim::fem::io {
 namespace {
@@ -194,7 +197,8 @@ TEST(VtuWriterTest, RoundTripKeepsMeshAndFieldsExactly) {
   for (int i = 0; i < m.NumNodes(); ++i) u.row(i) = Eigen::Vector3d(0.1 * i, -std::exp(-i), 1.0 / 3.0);
   const std::vector<Field> pf = {{"pressure", 1, std::vector<double>(m.NumNodes(), M_PI)}};
   const std::vector<Field> cf = CellFields(m.NumElements());
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/vtu_roundtrip";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "vtu_roundtrip";
   std::filesystem::create_directories(dir);
   for (VtuFormat format : {VtuFormat::kAppendedRaw, VtuFormat::kBinary, VtuFormat::kBinaryZlib, VtuFormat::kAscii}) {
     SCOPED_TRACE(static_cast<int>(format));
@@ -233,7 +237,8 @@ TEST(VtuWriterTest, NanIsRefusedAndNamed) {
   const Mesh m = CubeMesh();
   std::vector<Field> cf = CellFields(m.NumElements());
   cf[1].values[4 * 6 + 2] = std::numeric_limits<double>::quiet_NaN();
-  const std::string path = std::string(COSIM_BINARY_DIR) + "/vtu_nan.vtu";
+  const cosim::test::ScratchDir scratch;
+  const std::string path = scratch / "vtu_nan.vtu";
   std::filesystem::remove(path);
   try {
     WriteVtu(path, m, Eigen::MatrixXd(), {}, cf);
@@ -251,9 +256,24 @@ TEST(VtuWriterTest, NanIsRefusedAndNamed) {
   EXPECT_THROW(WriteVtu(path, m, Eigen::MatrixXd(), {{"short", 3, {1.0}}}, {}), std::invalid_argument);
 }
 
+// A full disk is an error, and neither a partial VTU nor the temporary file is left.
+TEST(VtuWriterTest, DiskFullIsAnErrorAndLeavesNoFile) {
+  const cosim::test::TmpfsMount fs("size=64k");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a 64 kB tmpfs here (needs root with CAP_SYS_ADMIN)";
+  const Mesh m = UpgradeToTet10(MakeBox(6, 6, 6, 1, 1, 1));  // a few hundred kB in ascii
+  try {
+    WriteVtu(fs / "big.vtu", m, Eigen::MatrixXd(), {}, {}, VtuFormat::kAscii);
+    ADD_FAILURE() << "no error on a full disk";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.vtu: write failed"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(fs.path()));
+}
+
 TEST(VtuWriterTest, SeriesRewritesAValidPvdAfterEveryStep) {
   const Mesh m = CubeMesh();
-  const std::string dir = std::string(COSIM_BINARY_DIR) + "/vtu_series";
+  const cosim::test::ScratchDir scratch;
+  const std::string dir = scratch / "vtu_series";
   std::filesystem::remove_all(dir);
   VtuSeriesWriter w(dir, "run");
   const double times[3] = {0.0, 0.004, 0.0125};
