@@ -16,7 +16,7 @@ namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
                "usage: cosim trial run FILE --out DIR [--passive] [--isometric A] [--max-steps N]\n"
-               "                          [--threads N] [--quiet]\n"
+               "                          [--threads N] [--quiet] [--verbose]\n"
                "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
                "  --out DIR      output folder: <name>.pvd/.vtu (fields and bones), muscles.csv,\n"
                "                 fiber_stretch.csv, lines_of_action.csv, bone_motions.csv,\n"
@@ -26,7 +26,8 @@ void Usage(std::FILE* to) {
                "                 in [0, 1] and held (the study's activation sweep)\n"
                "  --max-steps N  stop after N steps of the cycle\n"
                "  --threads N    OpenMP threads for assembly\n"
-               "  --quiet        no progress lines\n");
+               "  --quiet        no progress lines\n"
+               "  --verbose      every FE attempt: iterations and residual history\n");
 }
 }  // namespace
 
@@ -66,6 +67,8 @@ int TrialCommand(const Args& args) {
         o.threads = static_cast<int>(ParseFiniteNumber(a, value()));
       } else if (a == "--quiet") {
         o.quiet = true;
+      } else if (a == "--verbose") {
+        o.verbose = true;
       } else if (!a.empty() && a[0] != '-' && file.empty()) {
         file = a;
       } else {

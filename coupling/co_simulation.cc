@@ -240,6 +240,7 @@ CoStepReport CoSimulation::Advance(double t1) {
     rep.iterations += fe.iterations;
     rep.factorizations += fe.factorizations;
     rep.last_fe = fe;
+    if (options_.on_attempt) options_.on_attempt(fe);
     if (fe.converged) {
       ++rep.substeps;
       motions_ = m;

@@ -145,6 +145,9 @@ struct MuscleChannel {
 
 struct CoSimOptions {
   double dt_min = 1e-6;  // smallest sub-step after cut-backs [s]
+  // Called after every FE attempt (converged or not) with its report: for
+  // diagnostics (residual histories); may be empty.
+  std::function<void(const fem::StepReport&)> on_attempt;
 };
 
 struct CoStepReport {

@@ -648,6 +648,15 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   }
   CoSimOptions co;
   co.dt_min = so.step.dt_min;
+  if (opt.verbose)
+    co.on_attempt = [&log](const fem::StepReport& r) {
+      log << "  FE t = " << Fmt(r.time, 8) << " dt = " << Fmt(r.dt, 4) << (r.converged ? " converged" : " FAILED")
+          << ", " << r.iterations << " iterations, " << r.factorizations << " factorisations, residual [N]:";
+      for (double x : r.residual_history) log << " " << Fmt(x, 3);
+      if (!r.converged) log << " (" << r.reason << ")";
+      log << "\n";
+      log.flush();
+    };
   fem::State initial = fem::State::Zero(model);
   initial.time = t_pos;
   CoSimulation loop(&fe.solver(), fe.contact(), bones, muscles, &poses, act_src, initial, co);

@@ -51,6 +51,7 @@ struct TrialRunOptions {
   std::optional<double> isometric_activation;
   int threads = 0;
   bool quiet = false;
+  bool verbose = false;          // every FE attempt's residual history
   int max_steps = -1;            // stop after this many cycle steps (tests; -1 = all)
 };
 
