@@ -203,6 +203,7 @@ CoStepReport CoSimulation::Advance(double t1) {
   }
   const double eps = 1e-12 * std::max(1.0, std::abs(t1));
   double h = t1 - state_.time;
+  if (options_.carry_substep && h_next_ > 0) h = std::min(h, h_next_);
   while (state_.time < t1 - eps) {
     h = std::min(h, t1 - state_.time);
     const double t_end = state_.time + h >= t1 - eps ? t1 : state_.time + h;
@@ -245,6 +246,11 @@ CoStepReport CoSimulation::Advance(double t1) {
       ++rep.substeps;
       motions_ = m;
       activation_ = a;
+      if (options_.carry_substep && (rep.failed_attempts > 0 || h_next_ > 0)) {
+        // Grow after an easy sub-step (few iterations), keep the size otherwise.
+        h = fe.iterations <= options_.easy_iterations ? 2 * dt : dt;
+        h_next_ = h >= t1 - rep.t0 - eps ? 0.0 : h;  // back to whole steps once they fit
+      }
       continue;
     }
     // 4. failed: back to the sub-step start, half the step.
@@ -252,6 +258,7 @@ CoStepReport CoSimulation::Advance(double t1) {
     if (activation_src_) activation_src_->Restore(snapshot);
     ApplyMotions(motions_);
     h = 0.5 * dt;
+    if (options_.carry_substep) h_next_ = h;
     if (h < options_.dt_min) {
       std::ostringstream os;
       os << "the FE step from t = " << state_.time << " s was cut below dt_min = " << options_.dt_min

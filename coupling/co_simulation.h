@@ -145,6 +145,12 @@ struct MuscleChannel {
 
 struct CoSimOptions {
   double dt_min = 1e-6;  // smallest sub-step after cut-backs [s]
+  // After a cut-back the sub-step doubles after each converged one, and the
+  // size reached carries over to the next Advance (so a hard phase does not
+  // retry the whole step, and fail, at every step). false: every Advance
+  // starts with the whole step.
+  bool carry_substep = true;
+  int easy_iterations = 4;  // a converged sub-step with at most this many iterations doubles the next
   // Called after every FE attempt (converged or not) with its report: for
   // diagnostics (residual histories); may be empty.
   std::function<void(const fem::StepReport&)> on_attempt;
@@ -203,6 +209,7 @@ class CoSimulation {
   fem::State state_;
   std::vector<Eigen::Isometry3d> motions_;
   std::vector<double> activation_;
+  double h_next_ = 0;  // sub-step to try next (after cut-backs), 0 = the whole step
 };
 
 }  // namespace cosim::coupling

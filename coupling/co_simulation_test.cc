@@ -11,6 +11,7 @@
 //    reproduces the function-driven run.
 #include "coupling/co_simulation.h"
 
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -189,7 +190,7 @@ TEST(CoSimulation, ActivationEqualsCvodeAloneAndDrivesTheBellyOnly) {
 // (a rigid plate pressing the belly, augmented Lagrangian) and CVODE are
 // both restored after each failed attempt.
 TEST(CoSimulation, CutBackSubStepsEndWhereSmallFixedStepsEnd) {
-  auto run = [](double dt, int* failures) {
+  auto run = [](double dt, int* failures, bool carry = true) {
     const fem::Model model = Spindle(0.05);
     fem::SolverOptions o;  // full Newton, few iterations
     o.newton.max_iterations = 6;
@@ -217,7 +218,9 @@ TEST(CoSimulation, CutBackSubStepsEndWhereSmallFixedStepsEnd) {
     });
     std::vector<BoneChannel> bones = Bones();
     bones.push_back({"indenter", {}, {plate}});
-    CoSimulation loop(&solver, &contact, bones, Muscles(), &poses, &act, fem::State::Zero(model));
+    CoSimOptions co;
+    co.carry_substep = carry;
+    CoSimulation loop(&solver, &contact, bones, Muscles(), &poses, &act, fem::State::Zero(model), co);
     *failures = 0;
     for (double t = dt; t < 1.0 + 1e-9; t += dt) {
       const CoStepReport r = loop.Advance(std::min(t, 1.0));
@@ -234,6 +237,13 @@ TEST(CoSimulation, CutBackSubStepsEndWhereSmallFixedStepsEnd) {
   EXPECT_EQ(f_small, 0);  // the small ones were not
   EXPECT_LT((u_big - u_small).lpNorm<Eigen::Infinity>(), 1e-6 * u_small.lpNorm<Eigen::Infinity>());
   EXPECT_NEAR(a_big, a_small, 1e-6);  // CVODE restarted at the sub-step starts, tolerance 1e-8
+  // Without carrying the sub-step over, every big step starts whole again:
+  // the same end state (the number of failed attempts differs: printed).
+  int f_fresh = 0;
+  const auto [u_fresh, a_fresh] = run(0.2, &f_fresh, false);
+  EXPECT_LT((u_fresh - u_small).lpNorm<Eigen::Infinity>(), 1e-6 * u_small.lpNorm<Eigen::Infinity>());
+  EXPECT_NEAR(a_fresh, a_small, 1e-6);
+  std::printf("cut-backs with dt = 0.2: %d carrying the sub-step over, %d starting whole\n", f_big, f_fresh);
 }
 
 // A failed attempt leaves no trace: the FE state, the contact history
