@@ -16,7 +16,7 @@ namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
                "usage: cosim trial run FILE --out DIR [--passive] [--isometric A] [--max-steps N]\n"
-               "                          [--threads N] [--quiet] [--verbose]\n"
+               "                          [--threads N] [--quiet] [--verbose] [--dry-run]\n"
                "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
                "  --out DIR      output folder: <name>.pvd/.vtu (fields and bones), muscles.csv,\n"
                "                 fiber_stretch.csv, lines_of_action.csv, bone_motions.csv,\n"
@@ -27,7 +27,9 @@ void Usage(std::FILE* to) {
                "  --max-steps N  stop after N steps of the cycle\n"
                "  --threads N    OpenMP threads for assembly\n"
                "  --quiet        no progress lines\n"
-               "  --verbose      every FE attempt: iterations and residual history\n");
+               "  --verbose      every FE attempt: iterations and residual history\n"
+               "  --dry-run      the skeleton (scaling, IK: ik.mot), the cycle and the EMG\n"
+               "                 (excitation.sto) only, no FE steps\n");
 }
 }  // namespace
 
@@ -69,6 +71,8 @@ int TrialCommand(const Args& args) {
         o.quiet = true;
       } else if (a == "--verbose") {
         o.verbose = true;
+      } else if (a == "--dry-run") {
+        o.dry_run = true;
       } else if (!a.empty() && a[0] != '-' && file.empty()) {
         file = a;
       } else {

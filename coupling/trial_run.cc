@@ -23,6 +23,7 @@
 #include "fem/element.h"
 #include "fem/frames.h"
 #include "fem/io/problem.h"
+#include "mocap/sto.h"
 #include "fem/io/problem_run.h"
 #include "fem/io/problem_xml.h"
 #include "fem/step_controller.h"
@@ -457,6 +458,9 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   const double margin = 0.05;
   PreparedSkeleton sk = PrepareSkeleton(spec, reg, cyc.start - margin, cyc.end + margin);
   for (const std::string& n : sk.notes) say("skeleton: " + n);
+  // The joint coordinates and marker errors of the IK, as OpenSim writes them.
+  mocap::WriteSto(opt.out_dir + "/ik.mot", sk.ik.CoordinatesTable());
+  mocap::WriteSto(opt.out_dir + "/ik_marker_errors.sto", sk.ik.ErrorsTable());
   res.skeleton_s += Now() - t0;
 
   // 4. EMG -> excitations.
@@ -499,6 +503,17 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
                              : "normalised to MVC");
   res.emg_s += Now() - t0;
   say("EMG: " + std::to_string(env.names.size()) + " excitations (" + emg::JoinNames(env.names) + ")");
+
+  if (opt.dry_run) {
+    std::ostringstream s;
+    s << spec.name << ": dry run (skeleton, cycle and EMG only; no FE steps)\n" << cyc.how << "\n";
+    for (const std::string& n : sk.notes) s << "skeleton: " << n << "\n";
+    log << s.str();
+    std::ofstream(opt.out_dir + "/summary.txt") << s.str();
+    res.completed = true;
+    res.wall_s = Now() - wall0;
+    return res;
+  }
 
   // 5. FE session, channels, sources, loop.
   fem::io::RunOptions ro;

@@ -52,6 +52,7 @@ struct TrialRunOptions {
   int threads = 0;
   bool quiet = false;
   bool verbose = false;          // every FE attempt's residual history
+  bool dry_run = false;          // skeleton, cycle and EMG only (ik.mot, excitation.sto), no FE
   int max_steps = -1;            // stop after this many cycle steps (tests; -1 = all)
 };
 

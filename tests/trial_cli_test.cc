@@ -1,0 +1,130 @@
+// `cosim trial run --dry-run` end to end on the two shipped trials: the skeleton
+// (scaling, clusters, IK), the cycle and the EMG chain, without FE steps.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "emg/synthetic.h"
+#include "mocap/sto.h"
+#include "tests/cli_test_util.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int Shell(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double ColumnMean(const cosim::mocap::Table& t, const std::string& label, double t0, double t1) {
+  const int c = t.ColumnIndex(label);
+  EXPECT_GE(c, 0) << label;
+  double s = 0;
+  int n = 0;
+  for (int i = 0; i < t.NumRows(); ++i)
+    if (t.time[i] >= t0 && t.time[i] <= t1) {
+      s += t.data(i, c);
+      ++n;
+    }
+  return n ? s / n : std::nan("");
+}
+
+// The propulsion trial: 18 glove-height cycles, the second one simulated; the
+// synthetic Mulroy EMG, processed like a recording and normalised by the
+// synthetic MVC, has per cycle the mean of the published pattern it was made
+// from (the chain neither loses nor adds amplitude).
+TEST(TrialCliTest, PropulsionDryRunGivesTheCycleIkAndThePatternMeans) {
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
+  const std::string cmd = std::string(COSIM_EXE) + " trial run " + COSIM_SOURCE_DIR +
+                          "/examples/propulsion/propulsion.xml --out " + d + " --dry-run > " + d + "/log.txt 2>&1";
+  ASSERT_EQ(Shell(cmd), 0) << Slurp(d + "/log.txt");
+  const std::string summary = Slurp(d + "/summary.txt");
+  EXPECT_NE(summary.find("18 cycles between maxima of GloveR3 y; cycle 1: 0.60006-1.0858 s"), std::string::npos)
+      << summary;
+  ASSERT_TRUE(fs::exists(d + "/emg/synthetic_emg.csv"));
+  ASSERT_TRUE(fs::exists(d + "/emg/synthetic_mvc.csv"));
+  // IK: every frame of the cycle window, the marker fit within 20 mm RMS on average.
+  const cosim::mocap::Table q = cosim::mocap::ReadSto(d + "/ik.mot");
+  EXPECT_GE(q.NumRows(), 30);
+  EXPECT_GE(q.ColumnIndex("shoulder_ele"), 0);
+  const cosim::mocap::Table err = cosim::mocap::ReadSto(d + "/ik_marker_errors.sto");
+  ASSERT_GT(err.NumRows(), 0);
+  const int rms = err.ColumnIndex("rms_error_m");
+  ASSERT_GE(rms, 0);
+  double mean_rms = 0;
+  for (int i = 0; i < err.NumRows(); ++i) mean_rms += err.data(i, rms) / err.NumRows();
+  EXPECT_LT(mean_rms, 0.020);
+  // EMG: cycle means against the patterns' means (deltoid: the mean of its heads).
+  const cosim::mocap::Table u = cosim::mocap::ReadSto(d + "/excitation.sto");
+  const auto patterns = cosim::emg::Mulroy1996Patterns();
+  auto pattern_mean = [&](const std::string& ch) {
+    for (const auto& p : patterns)
+      if (p.channel == ch) return cosim::emg::PatternMean(p);
+    ADD_FAILURE() << ch;
+    return 0.0;
+  };
+  const double t0 = 0.60006, t1 = 1.0858;
+  const double delt = (pattern_mean("Delt_ant") + pattern_mean("Delt_med") + pattern_mean("Delt_post")) / 3;
+  const std::pair<std::string, double> expect[] = {{"deltoid", delt},
+                                                   {"supraspinatus", pattern_mean("Supra")},
+                                                   {"infraspinatus", pattern_mean("Infra")},
+                                                   {"subscapularis", pattern_mean("Subscap")}};
+  for (const auto& [muscle, m] : expect) {
+    const double got = ColumnMean(u, muscle, t0, t1);
+    std::printf("%s: cycle mean excitation %.4f, pattern mean %.4f\n", muscle.c_str(), got, m);
+    EXPECT_NEAR(got, m, 0.1 * m) << muscle;
+  }
+}
+
+// The box lift: scaled on its first 0.4 s, IK on the Wu marker set, the six
+// real EMG channels normalised by the trial's own peak (each envelope's largest
+// value over the trial is 1).
+TEST(TrialCliTest, BoxLiftDryRunScalesFitsAndNormalisesByThePeak) {
+  const cosim::test::ScratchDir scratch;
+  const std::string d = scratch.path();
+  const std::string cmd = std::string(COSIM_EXE) + " trial run " + COSIM_SOURCE_DIR +
+                          "/examples/box_lift/box_lift.xml --out " + d + " --dry-run > " + d + "/log.txt 2>&1";
+  ASSERT_EQ(Shell(cmd), 0) << Slurp(d + "/log.txt");
+  const std::string summary = Slurp(d + "/summary.txt");
+  EXPECT_NE(summary.find("scale 'humerus': factor"), std::string::npos) << summary;
+  const cosim::mocap::Table err = cosim::mocap::ReadSto(d + "/ik_marker_errors.sto");
+  const int rms = err.ColumnIndex("rms_error_m");
+  ASSERT_GE(rms, 0);
+  double mean_rms = 0;
+  for (int i = 0; i < err.NumRows(); ++i) mean_rms += err.data(i, rms) / err.NumRows();
+  EXPECT_LT(mean_rms, 0.020);
+  const cosim::mocap::Table u = cosim::mocap::ReadSto(d + "/excitation.sto");
+  ASSERT_EQ(u.NumColumns(), 4);
+  // The normaliser is the largest 0.5 s moving average of the envelope (the MVC
+  // convention, emg/processing.h): that moving average of every single-channel
+  // excitation peaks at exactly 1; the deltoid, a mean of three heads, at most 1.
+  const double fs = (u.NumRows() - 1) / (u.time.back() - u.time.front());
+  const int w = static_cast<int>(std::lround(0.5 * fs));
+  ASSERT_GT(u.NumRows(), w);
+  for (int c = 0; c < u.NumColumns(); ++c) {
+    double sum = 0, best = 0;
+    for (int i = 0; i < u.NumRows(); ++i) {
+      sum += u.data(i, c);
+      if (i >= w) sum -= u.data(i - w, c);
+      if (i >= w - 1) best = std::max(best, sum / w);
+    }
+    if (u.labels[c] == "deltoid") EXPECT_LE(best, 1.0 + 1e-6);
+    else EXPECT_NEAR(best, 1.0, 1e-6) << u.labels[c];
+  }
+}
+
+}  // namespace
