@@ -98,4 +98,14 @@ if run_experiment examples/transverse/transverse_coarse.xml "$out/transverse" "$
   say "   (the study: about -15 % at 24 %; see examples/README.md for why cosim finds less)"
 fi
 say ""
+say "== 5. The shoulder trials up to the FE model (skeleton, cycle, EMG; cosim trial run --dry-run)"
+say "   (the FE cycle on the shoulder model does not finish yet: coupling/TRIAL_FORMAT.md, Status)"
+for trial in box_lift propulsion; do
+  if "$cosim" trial run examples/$trial/$trial.xml --out "$out/$trial" --dry-run --quiet > "$out/$trial.log" 2>&1; then
+    grep -E "cycle|scale '|IK " "$out/$trial/summary.txt" | sed 's/^/   /' | tee -a "$summary"
+  else
+    say "   $trial: FAILED (see $out/$trial.log)"; exit 1
+  fi
+done
+say ""
 say "Results are in $out (summary: $summary)."
