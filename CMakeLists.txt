@@ -221,6 +221,13 @@ if(COSIM_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DBIN=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
   set_tests_properties(install.FindPackageConsumer PROPERTIES TIMEOUT 600)
+  # examples/embedding against the installed package: supplied poses and activation.
+  add_test(NAME install.EmbeddingExample
+    COMMAND ${CMAKE_COMMAND} -DBIN=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+            -DPROJ=${CMAKE_CURRENT_SOURCE_DIR}/examples/embedding -DEXE=embed
+            "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/examples/embedding/block.xml;@WORK@/embed-out"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
+  set_tests_properties(install.EmbeddingExample PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 if(COSIM_BUILD_BENCH)
   find_package(benchmark QUIET)

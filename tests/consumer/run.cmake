@@ -41,10 +41,17 @@ foreach(h ${headers})
 endforeach()
 file(WRITE ${work}/all_headers.cc "${all}")
 message(STATUS "${n} installed headers")
+# PROJ / EXE / ARGS: another project to build and run against the package (default:
+# tests/consumer; examples/embedding for the embedding example).
+if(NOT DEFINED PROJ)
+  set(PROJ "${SRC}/tests/consumer")
+  set(EXE consumer)
+endif()
+string(REPLACE "@WORK@" "${work}" ARGS "${ARGS}")
 foreach(step
-    "${CMAKE_COMMAND};-S;${SRC}/tests/consumer;-B;${work}/consumer-build;-DCMAKE_BUILD_TYPE=Release;-DCMAKE_PREFIX_PATH=${work}/install;-DCOSIM_ALL_HEADERS=${work}/all_headers.cc"
+    "${CMAKE_COMMAND};-S;${PROJ};-B;${work}/consumer-build;-DCMAKE_BUILD_TYPE=Release;-DCMAKE_PREFIX_PATH=${work}/install;-DCOSIM_ALL_HEADERS=${work}/all_headers.cc;--no-warn-unused-cli"
     "${CMAKE_COMMAND};--build;${work}/consumer-build"
-    "${work}/consumer-build/consumer")
+    "${work}/consumer-build/${EXE};${ARGS}")
   execute_process(COMMAND ${step} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "step failed (${rc}): ${step}\n${out}\n${err}\n(files kept in ${work})")
