@@ -34,9 +34,13 @@ void Usage(std::FILE* to) {
 }  // namespace
 
 int TrialCommand(const Args& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    Usage(args.empty() ? stderr : stdout);
-    return args.empty() ? 2 : 0;
+  if (args.empty()) {
+    Usage(stderr);
+    return 2;
+  }
+  if (args[0] == "help" || WantsHelp(args)) {  // --help anywhere wins
+    Usage(stdout);
+    return 0;
   }
   if (args[0] != "run") {
     std::fprintf(stderr, "cosim trial: unknown sub-command '%s'\n", args[0].c_str());

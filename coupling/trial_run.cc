@@ -666,7 +666,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   if (opt.verbose)
     co.on_attempt = [&log](const fem::StepReport& r) {
       log << "  FE t = " << Fmt(r.time, 8) << " dt = " << Fmt(r.dt, 4) << (r.converged ? " converged" : " FAILED")
-          << ", " << r.iterations << " iterations, " << r.factorizations << " factorisations, residual [N]:";
+          << ", " << r.iterations << " iterations, " << r.factorizations << " factorisations ("
+          << (r.linear_method.empty() ? "-" : r.linear_method) << "), residual [N]:";
       for (double x : r.residual_history) log << " " << Fmt(x, 3);
       if (!r.converged) log << " (" << r.reason << ")";
       log << "\n";
