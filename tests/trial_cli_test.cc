@@ -29,6 +29,18 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
+// Mean over the frames of the IK's RMS marker error [m] (ik_marker_errors.sto).
+double MeanIkRms(const std::string& path) {
+  const cosim::mocap::Table err = cosim::mocap::ReadSto(path);
+  const int rms = err.ColumnIndex("rms_error_m");
+  EXPECT_GE(rms, 0);
+  EXPECT_GT(err.NumRows(), 0);
+  if (rms < 0 || err.NumRows() == 0) return std::nan("");
+  double mean = 0;
+  for (int i = 0; i < err.NumRows(); ++i) mean += err.data(i, rms) / err.NumRows();
+  return mean;
+}
+
 double ColumnMean(const cosim::mocap::Table& t, const std::string& label, double t0, double t1) {
   const int c = t.ColumnIndex(label);
   EXPECT_GE(c, 0) << label;
@@ -61,13 +73,7 @@ TEST(TrialCliTest, PropulsionDryRunGivesTheCycleIkAndThePatternMeans) {
   const cosim::mocap::Table q = cosim::mocap::ReadSto(d + "/ik.mot");
   EXPECT_GE(q.NumRows(), 30);
   EXPECT_GE(q.ColumnIndex("shoulder_ele"), 0);
-  const cosim::mocap::Table err = cosim::mocap::ReadSto(d + "/ik_marker_errors.sto");
-  ASSERT_GT(err.NumRows(), 0);
-  const int rms = err.ColumnIndex("rms_error_m");
-  ASSERT_GE(rms, 0);
-  double mean_rms = 0;
-  for (int i = 0; i < err.NumRows(); ++i) mean_rms += err.data(i, rms) / err.NumRows();
-  EXPECT_LT(mean_rms, 0.020);
+  EXPECT_LT(MeanIkRms(d + "/ik_marker_errors.sto"), 0.020);
   // EMG: cycle means against the patterns' means (deltoid: the mean of its heads).
   const cosim::mocap::Table u = cosim::mocap::ReadSto(d + "/excitation.sto");
   const auto patterns = cosim::emg::Mulroy1996Patterns();
@@ -101,12 +107,7 @@ TEST(TrialCliTest, BoxLiftDryRunScalesFitsAndNormalisesByThePeak) {
   ASSERT_EQ(Shell(cmd), 0) << Slurp(d + "/log.txt");
   const std::string summary = Slurp(d + "/summary.txt");
   EXPECT_NE(summary.find("scale 'humerus': factor"), std::string::npos) << summary;
-  const cosim::mocap::Table err = cosim::mocap::ReadSto(d + "/ik_marker_errors.sto");
-  const int rms = err.ColumnIndex("rms_error_m");
-  ASSERT_GE(rms, 0);
-  double mean_rms = 0;
-  for (int i = 0; i < err.NumRows(); ++i) mean_rms += err.data(i, rms) / err.NumRows();
-  EXPECT_LT(mean_rms, 0.020);
+  EXPECT_LT(MeanIkRms(d + "/ik_marker_errors.sto"), 0.020);
   const cosim::mocap::Table u = cosim::mocap::ReadSto(d + "/excitation.sto");
   ASSERT_EQ(u.NumColumns(), 4);
   // The normaliser is the largest 0.5 s moving average of the envelope (the MVC
