@@ -14,12 +14,13 @@ cd "$here"
 seconds=600
 runs=5000000
 nice_level=15
+seed=0          # 0: libFuzzer picks one (exploration); the smoke run fixes it so CI repeats itself
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     -t) seconds="$2"; shift 2 ;;
     -n) runs="$2"; shift 2 ;;
-    --smoke) seconds=5; shift ;;
+    --smoke) seconds=5; seed=1; shift ;;
     -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -54,7 +55,7 @@ for t in "${targets[@]}"; do
   start=$(date +%s)
   set +e
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    nice -n "$nice_level" "$exe" "$work" "fuzz/corpus/$t" -max_total_time="$seconds" -runs="$runs" \
+    nice -n "$nice_level" "$exe" "$work" "fuzz/corpus/$t" -max_total_time="$seconds" -runs="$runs" -seed="$seed" \
     -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=256 -print_final_stats=1 \
     -artifact_prefix="$build/fuzz-artifacts/$t-" >"$log" 2>&1
   rc=$?

@@ -178,6 +178,39 @@ TEST(OsimReader, BadInputNamesFileAndLine) {
   EXPECT_THROW(ReadOsim("/nonexistent/model.osim", false), ModelError);
 }
 
+// A joint loop, a link with two parents or a link that is its own parent is an
+// error naming the joint and its line, checked before urdfdom (which leaks the
+// links of a loop; found by fuzz/urdf_fuzz.cc).
+TEST(UrdfReader, JointsThatAreNotATreeAreErrors) {
+  const cosim::test::ScratchDir scratch;
+  const std::string head = R"(<?xml version="1.0"?>
+<robot name="r">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+)";
+  auto error_of = [&](const std::string& joint) {
+    const std::string path = scratch / "r.urdf";
+    std::ofstream(path) << head << joint << "</robot>\n";
+    try {
+      ReadUrdf(path, false);
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string loop = error_of(R"(  <joint name="j2" type="fixed"><parent link="b"/><child link="c"/></joint>
+  <joint name="j3" type="fixed"><parent link="c"/><child link="a"/></joint>
+)");
+  EXPECT_NE(loop.find("loop"), std::string::npos) << loop;
+  const std::string two = error_of(R"(  <joint name="j2" type="fixed"><parent link="c"/><child link="b"/></joint>
+)");
+  EXPECT_NE(two.find("r.urdf:5: joint 'j2'"), std::string::npos) << two;
+  EXPECT_NE(two.find("already the child"), std::string::npos) << two;
+  const std::string self = error_of(R"(  <joint name="j2" type="fixed"><parent link="c"/><child link="c"/></joint>
+)");
+  EXPECT_NE(self.find("its own parent"), std::string::npos) << self;
+}
+
 TEST(UrdfReader, TwoLinkArmForwardKinematicsMatchesClosedForm) {
   const cosim::test::ScratchDir scratch;
   const std::string path = scratch / "two_link.urdf";

@@ -2,10 +2,13 @@
 // revolute/continuous -> one rotation about the joint axis, prismatic -> one translation,
 // fixed -> weld, floating -> 6 coordinates. The joint frame is the child link frame
 // (URDF convention), so X_BM = identity and X_PF = the joint origin.
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "multibody/model.h"
@@ -22,6 +25,37 @@ Eigen::Isometry3d ToIso(const urdf::Pose& p) {
   return X;
 }
 
+// The joints must form a tree over the links (each link the child of at most one
+// joint, never its own parent, no loop): urdfdom builds links that own their
+// children before it checks, and a loop leaks them. Checked first, naming the
+// joint and its line.
+void CheckJointTree(const std::string& text, const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS)
+    throw ModelError(path + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw ModelError(path + ": no <robot> element");
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (const tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* jn = j->Attribute("name");
+    const std::string where = path + ":" + std::to_string(j->GetLineNum()) + ": joint '" + (jn ? jn : "?") + "'";
+    const tinyxml2::XMLElement* pe = j->FirstChildElement("parent");
+    const tinyxml2::XMLElement* ce = j->FirstChildElement("child");
+    const char* p = pe ? pe->Attribute("link") : nullptr;
+    const char* c = ce ? ce->Attribute("link") : nullptr;
+    if (!p || !c) continue;  // urdfdom reports a missing parent or child itself
+    if (std::string(p) == c) throw ModelError(where + ": link '" + c + "' is its own parent");
+    if (!parent_of.emplace(c, p).second)
+      throw ModelError(where + ": link '" + c + "' is already the child of another joint (a URDF is a tree)");
+  }
+  for (const auto& [child, unused] : parent_of) {
+    std::set<std::string> seen = {child};
+    for (auto it = parent_of.find(child); it != parent_of.end(); it = parent_of.find(it->second))
+      if (!seen.insert(it->second).second)
+        throw ModelError(path + ": the joints form a loop through link '" + it->second + "' (a URDF is a tree)");
+  }
+}
+
 }  // namespace
 
 Model ReadUrdf(const std::string& path, bool print_warning) {
@@ -29,6 +63,7 @@ Model ReadUrdf(const std::string& path, bool print_warning) {
   if (!in) throw ModelError(path + ": cannot open URDF file");
   std::ostringstream ss;
   ss << in.rdbuf();
+  CheckJointTree(ss.str(), path);
   urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(ss.str());
   if (!u) throw ModelError(path + ": urdfdom could not parse the URDF (see its message above)");
   Model m;
