@@ -20,7 +20,7 @@ bool IsSolverFlag(const std::string& a) {
   static const char* kFlags[] = {"--method", "--predictor", "--linear-solver", "--ordering",
                                  "--krylov", "--preconditioner", "--linear-rtol",
                                  "--linear-max-iterations", "--residual-tol", "--displacement-tol",
-                                 "--energy-tol", "--max-updates", "--max-iterations"};
+                                 "--energy-tol", "--max-updates", "--max-iterations", "--stabilization"};
   for (const char* f : kFlags)
     if (a == f) return true;
   return false;
@@ -50,6 +50,7 @@ bool ParseSolverFlag(const Args& args, size_t* i, fem::SolverOptions* o) {
     else if (a == "--energy-tol") o->newton.tol.energy_tol = ParseFiniteNumber(a, v);
     else if (a == "--max-updates") o->newton.max_updates = ParsePositiveInt(a, v);
     else if (a == "--max-iterations") o->newton.max_iterations = ParsePositiveInt(a, v);
+    else if (a == "--stabilization") o->newton.stabilization_time = ParseFiniteNumber(a, v);
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     throw std::invalid_argument(m.rfind(a, 0) == 0 ? m : a + ": " + m);
@@ -66,6 +67,7 @@ const char* SolverFlagsHelp() {
          "  --residual-tol X      relative residual (default 1e-8; 0 = off)\n"
          "  --displacement-tol X  relative update (default 1e-8; 0 = off)\n"
          "  --energy-tol X        relative energy |du.R| (default 0 = off; FEBio uses 0.01)\n"
+         "  --stabilization T     viscous stabilisation of static steps, time constant [s] (default 0 = off)\n"
          "  --linear-solver B     cholmod (default) | petsc (if built: iterative or MUMPS, MPI)\n"
          "  --ordering O          cholmod: auto (default) | metis | amd (on the node graph)\n"
          "  --krylov K            petsc: cg (default) | gmres | minres | preonly (direct)\n"

@@ -168,6 +168,9 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
   const std::vector<char>& constrained = op_->constrained();
   const bool dynamic = ti.dynamic();
   const double c0 = ti.MassFactor();
+  // Viscous stabilisation of a static step: damping (tau_s / dt) D.
+  const bool stab = !dynamic && opt_.stabilization_time > 0 && ti.dt() > 0;
+  const double cs = stab ? opt_.stabilization_time / ti.dt() : 0.0;
   const ConvergenceCriteria& tol = opt_.tol;
   const Communicator& comm = op_->comm();
   Eigen::VectorXd& u = *u_io;
@@ -209,6 +212,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
   // R = f_ext - f_int - M a(u).
   auto residual = [&](const Eigen::VectorXd& uu) {
     Eigen::VectorXd r = loads.f_ext - f_int;
+    if (stab) r -= cs * stab_diag_.cwiseProduct(uu - ti.StartDisplacement());
     if (dynamic) {
       Eigen::VectorXd ma = op_->Mass() * ti.Acceleration(uu);
       comm.GatherOwned(&ma);
@@ -217,9 +221,35 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
     return r;
   };
 
+  const bool need_diag = stab && stab_diag_.size() != ndof;
   const bool need_K0 = !qn_ || !factor_valid_;
   AssemblyStatus as = assemble(u, true, need_K0);
   if (!as.ok) return fail(Describe(as) + " at the start of the step", &as);
+  if (need_diag) {
+    // D: a lumped shear stiffness, mu0_e V_e / h_e^2 of each element (initial
+    // shear modulus, volume and mean edge of its corner tetrahedron) shared
+    // equally by its nodes. Not the tangent's diagonal: in a nearly
+    // incompressible body that holds the bulk modulus, and damping K/mu0 times
+    // stronger than the shear stiffness made isochoric modes relax a thousand
+    // times slower than tau_s (a muscle belly left behind its moving bones).
+    const Model& model = op_->model();
+    const Mesh& mesh = model.mesh;
+    const int nn = mesh.NodesPerElem();
+    stab_diag_ = Eigen::VectorXd::Zero(ndof);
+    for (int e = 0; e < mesh.NumElements(); ++e) {
+      const int* c = &mesh.connectivity[static_cast<size_t>(nn) * e];
+      const Eigen::Vector3d &x0 = mesh.nodes[c[0]], &x1 = mesh.nodes[c[1]], &x2 = mesh.nodes[c[2]], &x3 = mesh.nodes[c[3]];
+      const double V = std::abs((x1 - x0).cross(x2 - x0).dot(x3 - x0)) / 6.0;
+      const double h = ((x1 - x0).norm() + (x2 - x0).norm() + (x3 - x0).norm() + (x2 - x1).norm() +
+                        (x3 - x1).norm() + (x3 - x2).norm()) / 6.0;
+      const double mu = InitialShearModulus(model.materials.at(model.region_material.at(mesh.element_region[e])));
+      const double d = mu * V / (h * h) / nn;
+      for (int k = 0; k < nn; ++k)
+        for (int j = 0; j < 3; ++j) stab_diag_(3 * c[k] + j) += d;
+    }
+    for (int i = 0; i < ndof; ++i)
+      if (constrained[i]) stab_diag_(i) = 0.0;
+  }
 
   double rnorm_prev = std::numeric_limits<double>::infinity();
   double energy0 = 0, energy_last = 0, eta_du_norm = 0;
@@ -249,6 +279,14 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       if (!more) {
         rep.converged = true;
         rep.iterations = it;
+        if (stab) {
+          const Eigen::VectorXd d = u - ti.StartDisplacement();
+          double e = 0;
+          for (int i = 0; i < ndof; ++i)
+            if (!constrained[i] && comm.Owns(i / 3)) e += cs * stab_diag_(i) * d(i) * d(i);
+          comm.Sum(&e, 1);
+          rep.stabilization_energy = e;
+        }
         break;
       }
       ++rep.augmentations;
@@ -283,6 +321,10 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
         const double* mv = M.valuePtr();
         for (Eigen::Index k = 0; k < K_.nonZeros(); ++k) kv[k] += c0 * mv[k];
       }
+      if (stab)
+        for (int c = 0; c < ndof; ++c)
+          for (SparseMatrix::InnerIterator itK(K_, c); itK; ++itK)
+            if (itK.row() == c) itK.valueRef() += cs * stab_diag_(c);
       if (impose) {
         Eigen::VectorXd kdc = K_ * du_c;
         comm.GatherOwned(&kdc);

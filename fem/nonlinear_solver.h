@@ -52,6 +52,7 @@ struct StepReport {
   long linear_iterations = 0; // Krylov iterations (iterative backends)
   double assemble_seconds = 0, factor_seconds = 0, solve_seconds = 0, analyze_seconds = 0;
   double energy = 0.0;        // stored energy at the end [mJ]
+  double stabilization_energy = 0.0;  // energy dissipated by viscous stabilisation in the step [mJ]
   std::vector<double> region_activation;  // activation applied per region at `time`
 };
 
@@ -111,6 +112,9 @@ class NonlinearSolver {
   int factor_pattern_ = -1;   // PatternVersion of the factorised matrix
   double factor_c0_ = 0.0;    // mass factor of the factorised matrix
   Bfgs bfgs_;
+  // Viscous stabilisation (NewtonOptions::stabilization_time): the damping
+  // diagonal D (a lumped shear stiffness of the reference mesh), built once.
+  Eigen::VectorXd stab_diag_;
 };
 
 }  // namespace cosim::fem

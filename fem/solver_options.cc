@@ -41,6 +41,8 @@ void SolverOptions::Validate() const {
   Require(Finite(n.max_condition) && n.max_condition > 1, "max_condition", n.max_condition, "> 1");
   Require(Finite(n.stall_ratio) && n.stall_ratio > 0 && n.stall_ratio < 1, "stall_ratio",
           n.stall_ratio, "0 < stall_ratio < 1");
+  Require(Finite(n.stabilization_time) && n.stabilization_time >= 0, "stabilization", n.stabilization_time,
+          ">= 0 [s]");
   Require(Finite(newmark.beta) && newmark.beta > 0, "newmark beta", newmark.beta, "> 0");
   Require(Finite(newmark.gamma) && newmark.gamma >= 0.5, "newmark gamma", newmark.gamma, ">= 0.5");
   Require(linear.max_iterations >= 1, "linear max_iterations", linear.max_iterations, ">= 1");

@@ -70,6 +70,15 @@ struct NewtonOptions {
   // Modified Newton / BFGS refactorise when an iteration reduces the
   // residual norm by less than this factor (0 < stall_ratio < 1).
   double stall_ratio = 0.7;
+  // Viscous stabilisation of static steps (0 = off) [s]: a static step adds
+  // the damping force (tau_s / dt) D (u - u_n), D a lumped shear stiffness
+  // (mu0 V / h^2 of each element shared by its nodes; free dofs), and
+  // (tau_s / dt) D to the tangent. It carries a quasi-static path past a limit point or a local
+  // instability (a buckling muscle sheet, folding tissue) that a static
+  // Newton step cannot pass, as Abaqus' *STATIC, STABILIZE does; the energy it
+  // dissipates is reported per step (StepReport::stabilization_energy), to be
+  // compared with the strain energy. Ignored in dynamic steps.
+  double stabilization_time = 0.0;
 };
 
 struct NewmarkParameters {

@@ -93,6 +93,58 @@ TEST(SolverTest, NearlyIncompressibleUniaxialMatchesClosedForm) {
   EXPECT_NEAR(cf.sigma11 / (mu * (l * l - 1 / l)), 1.0, 1e-3);
 }
 
+// Viscous stabilisation of static steps (NewtonOptions::stabilization_time):
+// the damping force (tau_s/dt) D (u - u_n) makes the answer lag the static one
+// by O(tau_s) while the load moves (first order: ten times smaller tau_s, ten
+// times smaller lag and dissipated energy), and it vanishes once the load is
+// held: the state relaxes to the static equilibrium (closed form).
+TEST(SolverTest, ViscousStabilizationIsFirstOrderAndRelaxesToEquilibrium) {
+  const double mu = 1.0, K = 1e3, l = 1.3;
+  Model model = MakeModel(UpgradeToTet10(MakeBox(2, 2, 2, 1.0, 1.0, 1.0)), NeoHookeanMaterial(mu, K));
+  model.fixed = {{"xmin", {true, false, false}}, {"ymin", {false, true, false}}, {"zmin", {false, false, true}}};
+  model.curves = {LoadCurve{"ramp_hold", {0.0, 1.0, 10.0}, {0.0, 1.0, 1.0}}};
+  model.prescribed = {{"xmax", 0, l - 1.0, 0, {}}};
+  const reference::UniaxialNeoHookean cf = reference::SolveUniaxialNeoHookean(mu, K, l);
+  const double f_static = cf.sigma11 * cf.t * cf.t;
+  struct Out {
+    double lag_end_of_ramp, dissipated, error_after_hold;
+  };
+  auto run = [&](double tau) {
+    SolverOptions options;
+    options.newton.stabilization_time = tau;
+    options.newton.tol.residual_tol = 1e-10;
+    Solver solver(model, options);
+    State state = State::Zero(model);
+    Out o{0, 0, 0};
+    for (int k = 0; k < 20; ++k) {  // ramp, dt = 0.05
+      const StepReport r = solver.Step(&state, 0.05);
+      EXPECT_TRUE(r.converged) << r.reason;
+      EXPECT_GE(r.stabilization_energy, 0.0);
+      if (tau == 0) EXPECT_EQ(r.stabilization_energy, 0.0);
+      o.dissipated += r.stabilization_energy;
+    }
+    EXPECT_NEAR(state.time, 1.0, 1e-12);
+    o.lag_end_of_ramp = std::abs(solver.ReactionOn("xmax", state).force.x() / f_static - 1.0);
+    for (int k = 0; k < 30; ++k) {  // hold, dt = 0.25
+      const StepReport r = solver.Step(&state, 0.25);
+      EXPECT_TRUE(r.converged) << r.reason;
+    }
+    o.error_after_hold = std::abs(solver.ReactionOn("xmax", state).force.x() / f_static - 1.0);
+    return o;
+  };
+  const Out off = run(0.0), a = run(1e-3), b = run(1e-4);
+  EXPECT_LT(off.lag_end_of_ramp, 1e-8);
+  EXPECT_EQ(off.dissipated, 0.0);
+  // The lag and the dissipated energy are first order in tau_s.
+  ASSERT_GT(a.lag_end_of_ramp, 1e-6) << "the stabilisation has no effect";
+  EXPECT_NEAR(a.lag_end_of_ramp / b.lag_end_of_ramp, 10.0, 1.0);
+  ASSERT_GT(a.dissipated, 0.0);
+  EXPECT_NEAR(a.dissipated / b.dissipated, 10.0, 1.0);
+  // Held, the viscous force decays: the static reaction is recovered.
+  EXPECT_LT(a.error_after_hold, 1e-8);
+  EXPECT_LT(b.error_after_hold, 1e-8);
+}
+
 // An end attached to a rigid body rotating by 90 degrees: with the other end
 // free the whole block must follow the rigid motion exactly (no stress).
 TEST(SolverTest, AttachedEndRotated90DegreesIsExactRigidMotion) {

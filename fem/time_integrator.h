@@ -25,6 +25,8 @@ class TimeIntegrator {
   // outlive the step).
   void Begin(const State& start, double dt);
   double dt() const { return dt_; }
+  // Displacement at the start of the step [mm].
+  const Eigen::VectorXd& StartDisplacement() const { return start_->u; }
   // Factor of the mass matrix in the effective tangent (0 when static) [1/s^2].
   double MassFactor() const { return c0_; }
   // Acceleration at the end of the step for end displacement u [mm/s^2].

@@ -713,7 +713,8 @@ class CosimParser {
                            "easy_iterations", "growth", "cutback", "residual_tol",
                            "energy_tol", "displacement_tol", "line_search", "newmark_beta",
                            "newmark_gamma", "method", "predictor", "max_updates",
-                           "max_condition", "reuse_factorization", "max_augmentations"});
+                           "max_condition", "reuse_factorization", "max_augmentations",
+                           "stabilization"});
     SolverOptions& o = p_.options;
     StepControl& c = o.step;
     NewtonOptions& n = o.newton;
@@ -734,6 +735,7 @@ class CosimParser {
     n.tol.displacement_tol = x_.Num(s, "displacement_tol", n.tol.displacement_tol);
     n.line_search = x_.Bool(s, "line_search", n.line_search);
     n.max_augmentations = x_.Int(s, "max_augmentations", n.max_augmentations);
+    n.stabilization_time = x_.Num(s, "stabilization", n.stabilization_time);
     o.newmark.beta = x_.Num(s, "newmark_beta", o.newmark.beta);
     o.newmark.gamma = x_.Num(s, "newmark_gamma", o.newmark.gamma);
     try {
