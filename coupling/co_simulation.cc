@@ -206,7 +206,8 @@ CoStepReport CoSimulation::Advance(double t1) {
   if (options_.carry_substep && h_next_ > 0) h = std::min(h, h_next_);
   while (state_.time < t1 - eps) {
     h = std::min(h, t1 - state_.time);
-    const double t_end = state_.time + h >= t1 - eps ? t1 : state_.time + h;
+    // Land on t1 when the rest would be a sliver (sums of sub-steps carry round-off).
+    const double t_end = state_.time + h >= t1 - std::max(eps, 1e-6 * h) ? t1 : state_.time + h;
     const double dt = t_end - state_.time;
     // 1. bone motions at the sub-step end.
     double t0 = Now();
@@ -244,6 +245,7 @@ CoStepReport CoSimulation::Advance(double t1) {
     if (options_.on_attempt) options_.on_attempt(fe);
     if (fe.converged) {
       ++rep.substeps;
+      rep.stabilization_energy += fe.stabilization_energy;
       motions_ = m;
       activation_ = a;
       if (options_.carry_substep && (rep.failed_attempts > 0 || h_next_ > 0)) {

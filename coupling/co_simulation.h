@@ -162,6 +162,7 @@ struct CoStepReport {
   int substeps = 0;             // converged FE sub-steps that made up the step
   int failed_attempts = 0;      // FE attempts that failed and were cut back
   int iterations = 0, factorizations = 0;
+  double stabilization_energy = 0;  // dissipated by viscous stabilisation in the converged sub-steps [mJ]
   std::vector<double> activation;  // per muscle at the end [-]
   std::string reason;              // why the step failed ("" if converged)
   fem::StepReport last_fe;         // the last FE attempt

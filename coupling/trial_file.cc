@@ -212,7 +212,7 @@ class Parser {
 
   void ParseStep(const XMLElement* e, TrialSpec* s) {
     x_.CheckAttributes(e, {"dt", "dt_min", "analysis", "method", "predictor", "residual_tol", "displacement_tol", "energy_tol", "max_iterations",
-                           "linear_solver", "inversion_check"});
+                           "linear_solver", "inversion_check", "stabilization"});
     if (x_.Has(e, "inversion_check")) {
       s->inversion_check = Lower(x_.Str(e, "inversion_check"));
       if (s->inversion_check != "vertices" && s->inversion_check != "quadrature")
@@ -237,6 +237,7 @@ class Parser {
     n.tol.displacement_tol = x_.Num(e, "displacement_tol", n.tol.displacement_tol);
     n.tol.energy_tol = x_.Num(e, "energy_tol", n.tol.energy_tol);
     n.max_iterations = x_.Int(e, "max_iterations", n.max_iterations);
+    n.stabilization_time = x_.Num(e, "stabilization", n.stabilization_time);
     s->solver.linear.backend = x_.Str(e, "linear_solver", s->solver.linear.backend);
     s->solver.step.dt_min = x_.Num(e, "dt_min", 1e-6);
     s->solver.step.dt = s->solver.step.dt_max = s->dt;

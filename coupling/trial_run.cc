@@ -21,6 +21,7 @@
 #include "emg/cycles.h"
 #include "emg/synthetic.h"
 #include "fem/element.h"
+#include "fem/ellipticity.h"
 #include "fem/frames.h"
 #include "fem/io/problem.h"
 #include "mocap/sto.h"
@@ -670,6 +671,9 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
           << (r.linear_method.empty() ? "-" : r.linear_method) << "), residual [N]:";
       for (double x : r.residual_history) log << " " << Fmt(x, 3);
       if (!r.converged) log << " (" << r.reason << ")";
+      else if (r.stabilization_energy > 0)
+        log << "; stabilisation dissipated " << Fmt(r.stabilization_energy, 3) << " mJ (strain energy " << Fmt(r.energy, 4)
+            << " mJ)";
       log << "\n";
       log.flush();
     };
@@ -787,12 +791,20 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     res.iterations += r.iterations;
     res.factorizations += r.factorizations;
     res.failed_attempts += r.failed_attempts;
+    res.stabilization_energy += r.stabilization_energy;
+    if (r.converged) res.max_strain_energy = std::max(res.max_strain_energy, r.last_fe.energy);
     if (!r.converged) {
       res.reason = "at t = " + Fmt(loop.state().time, 6) + " s: " + r.reason;
       say("FAILED " + res.reason);
       // The last converged state, for a look at what failed (fields only).
       fe.Write(loop.state(), step + 1, true, bone_surfaces());
       say("the last converged state (t = " + Fmt(loop.state().time, 6) + " s) is the last output of " + opt.out_dir + "/" + spec.name + ".pvd");
+      // A stall with an indefinite tangent is often the material losing strong
+      // ellipticity somewhere (a fibre past its stress peak, a matrix in
+      // compression): say where, at the last converged state.
+      const fem::ModelEllipticity me = fem::CheckModelEllipticity(fe.solver(), loop.state(), 60);
+      res.ellipticity = "at the last converged state (t = " + Fmt(loop.state().time, 6) + " s): " + me.Describe(mesh.region_names);
+      say("ellipticity " + res.ellipticity);
       break;
     }
     const bool in_cycle = t > t_cycle - 1e-12;
@@ -831,9 +843,14 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     << " [assembly " << Fmt(res.assemble_s, 4) << ", factorisation " << Fmt(res.factor_s, 4) << ", solves "
     << Fmt(res.solve_s, 4) << "], outputs " << Fmt(res.output_s, 3) << ")\n";
   s << cyc.how << "\n";
+  if (!res.ellipticity.empty()) s << "strong ellipticity " << res.ellipticity << "\n";
   if (!model.tet10_vertex_check)
     s << "inversion check at the quadrature points only: at most " << res.max_vertex_folded
       << " Tet10 elements folded at a vertex in an output state\n";
+  if (so.newton.stabilization_time > 0)
+    s << "viscous stabilisation (tau_s = " << Fmt(so.newton.stabilization_time, 3) << " s): " << Fmt(res.stabilization_energy, 4)
+      << " mJ dissipated, " << Fmt(100 * res.stabilization_energy / std::max(res.max_strain_energy, 1e-300), 3)
+      << " % of the largest strain energy (" << Fmt(res.max_strain_energy, 4) << " mJ)\n";
   for (const std::string& n : sk.notes) s << "skeleton: " << n << "\n";
   s << "mesh: " << mesh.NumElements() << " elements, " << mesh.NumNodes() << " nodes, " << 3 * mesh.NumNodes()
     << " dofs; solver " << fem::Name(so.newton.method) << " + " << fem::Name(so.newton.predictor) << " predictor, "

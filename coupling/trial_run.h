@@ -69,6 +69,11 @@ struct TrialRunResult {
   // Tet10 elements folded at a vertex (det(dx/dxi) <= 0 there) in an output
   // state, most over the run (0 unless inversion_check="quadrature").
   int max_vertex_folded = 0;
+  // Energy dissipated by viscous stabilisation (<step stabilization>) over the run,
+  // and the largest stored (strain) energy of a converged state [mJ].
+  double stabilization_energy = 0, max_strain_energy = 0;
+  // On a failure: strong ellipticity at the last converged state (fem::CheckModelEllipticity).
+  std::string ellipticity;
   std::vector<std::string> files;
 };
 
