@@ -305,6 +305,21 @@ void Attachments(Build& b) {
       }
     // Per attachment set (by name, e.g. "deltoid_origin_clavicle"): how it was found.
     std::map<std::string, std::string> rules;
+    // An origin node is at least 0.4 L from the insertion set (L: the mean length of the
+    // MTU's Wu and DAS3 paths). Without this, a muscle lying on its origin bone close to its
+    // insertion (the subscapularis over the glenoid neck) had origin nodes 4.8 mm from its
+    // insertion set: a tendon a few mm long, which a 35 deg arm elevation stretched past the
+    // fibres' stress peak (a limit point of the quasi-static positioning).
+    double path_length = 0;
+    int n_paths = 0;
+    for (const auto* paths : {&b.wu_paths[m], &b.das3_paths[m]})
+      for (const FePath& path : *paths) {
+        for (size_t k = 1; k < path.points.size(); ++k) path_length += (path.points[k] - path.points[k - 1]).norm();
+        ++n_paths;
+      }
+    if (n_paths) path_length /= n_paths;
+    const std::vector<int>* keep_away = nullptr;  // the insertion set, when picking the origin
+    const double keep_away_distance = 0.4 * path_length;
     auto pick = [&](const std::vector<std::string>& bones, const std::vector<Eigen::Vector3d>& ends, double radius,
                     const char* what, std::map<std::string, std::vector<int>>* by_bone) {
       std::map<std::string, std::vector<int>> local;
@@ -320,6 +335,11 @@ void Attachments(Build& b) {
         double dmin = 1e300;
         for (const auto& e : ends) dmin = std::min(dmin, (p - e).norm());
         if (!ends.empty() && dmin > radius) continue;
+        if (keep_away) {
+          double di = 1e300;
+          for (int w : *keep_away) di = std::min(di, (p - b.mesh.nodes[w]).norm());
+          if (di < keep_away_distance) continue;
+        }
         near_ends.push_back(v);
         for (const std::string& bn : bones) {
           const int bi = b.BoneStructure(bn);
@@ -423,6 +443,7 @@ void Attachments(Build& b) {
       return set;
     };
     b.insertion[m] = pick({mc.insertion_bone}, i_pts, mc.insertion_radius, "insertion", nullptr);
+    keep_away = &b.insertion[m];
     std::vector<int> o = pick(mc.origin_bones, o_pts, mc.attachment_radius, "origin", &b.origin_by_bone[m]);
     // Disjoint sets: a node in both stays with the insertion.
     std::vector<int> od;

@@ -197,6 +197,20 @@ void FusionZoneAndAttachmentAreas(const Built& b) {
     }
     EXPECT_EQ(far, 0) << a.name << " worst " << worst << " mm (tolerance " << tolerance << " mm)";
   }
+  // Between its origin and its insertion each MTU holds at least its tendon
+  // (tendon_length of the model file, from the literature or stated): no origin
+  // node nearer the insertion set than that (the subscapularis origin once came
+  // within 4.8 mm of its insertion, a 15 mm tendon; its fibres were then
+  // stretched past their stress peak by a 35 deg arm elevation).
+  for (const meshing::MuscleConfig& mc : c.muscles) {
+    const auto ins = mesh.node_sets.find(mc.name + "_insertion");
+    const auto org = mesh.node_sets.find(mc.name + "_origin");
+    ASSERT_TRUE(ins != mesh.node_sets.end() && org != mesh.node_sets.end()) << mc.name;
+    double nearest = 1e300;
+    for (int i : ins->second)
+      for (int o : org->second) nearest = std::min(nearest, (mesh.nodes[i] - mesh.nodes[o]).norm());
+    EXPECT_GE(nearest, mc.tendon_length) << mc.name << ": origin and insertion sets " << nearest << " mm apart";
+  }
 }
 
 // Ray parity along +z against a closed triangle surface.
