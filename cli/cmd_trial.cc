@@ -25,6 +25,8 @@ void Usage(std::FILE* to) {
                "  --isometric A  at the cycle's first pose, every muscle ramped to activation A\n"
                "                 in [0, 1] and held (the study's activation sweep)\n"
                "  --max-steps N  stop after N steps of the cycle\n"
+               "  --no-contact   without the problem's contact pairs (muscles may pass through\n"
+               "                 the bones; the bones still move and are written)\n"
                "  --threads N    OpenMP threads for assembly\n"
                "  --quiet        no progress lines\n"
                "  --verbose      every FE attempt: iterations and residual history\n"
@@ -77,6 +79,8 @@ int TrialCommand(const Args& args) {
         o.verbose = true;
       } else if (a == "--dry-run") {
         o.dry_run = true;
+      } else if (a == "--no-contact") {
+        o.no_contact = true;
       } else if (!a.empty() && a[0] != '-' && file.empty()) {
         file = a;
       } else {

@@ -212,7 +212,7 @@ class Parser {
 
   void ParseStep(const XMLElement* e, TrialSpec* s) {
     x_.CheckAttributes(e, {"dt", "dt_min", "analysis", "method", "predictor", "residual_tol", "displacement_tol", "energy_tol", "max_iterations",
-                           "linear_solver", "inversion_check", "stabilization"});
+                           "linear_solver", "inversion_check", "stabilization", "easy_iterations"});
     if (x_.Has(e, "inversion_check")) {
       s->inversion_check = Lower(x_.Str(e, "inversion_check"));
       if (s->inversion_check != "vertices" && s->inversion_check != "quadrature")
@@ -238,6 +238,8 @@ class Parser {
     n.tol.energy_tol = x_.Num(e, "energy_tol", n.tol.energy_tol);
     n.max_iterations = x_.Int(e, "max_iterations", n.max_iterations);
     n.stabilization_time = x_.Num(e, "stabilization", n.stabilization_time);
+    // Cut-back sub-steps double again after one that took at most this many iterations.
+    s->solver.step.easy_iterations = x_.Int(e, "easy_iterations", 4);
     s->solver.linear.backend = x_.Str(e, "linear_solver", s->solver.linear.backend);
     s->solver.step.dt_min = x_.Num(e, "dt_min", 1e-6);
     s->solver.step.dt = s->solver.step.dt_max = s->dt;

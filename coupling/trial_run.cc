@@ -405,6 +405,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   problem.output.every = spec.output.every;
   problem.output.vtu = true;
   if (!spec.inversion_check.empty()) problem.model.tet10_vertex_check = spec.inversion_check == "vertices";
+  // --no-contact: the bones' surfaces stay (they move and are written), the pairs go.
+  if (opt.no_contact) problem.contact_pairs.clear();
   const Registration reg = ReadRegistration(spec.frames);
   const fem::Model& model = problem.model;
   const fem::Mesh& mesh = model.mesh;
@@ -664,6 +666,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   }
   CoSimOptions co;
   co.dt_min = so.step.dt_min;
+  co.easy_iterations = so.step.easy_iterations;
   if (opt.verbose)
     co.on_attempt = [&log](const fem::StepReport& r) {
       log << "  FE t = " << Fmt(r.time, 8) << " dt = " << Fmt(r.dt, 4) << (r.converged ? " converged" : " FAILED")

@@ -54,6 +54,7 @@ struct TrialRunOptions {
   bool verbose = false;          // every FE attempt's residual history
   bool dry_run = false;          // skeleton, cycle and EMG only (ik.mot, excitation.sto), no FE
   int max_steps = -1;            // stop after this many cycle steps (tests; -1 = all)
+  bool no_contact = false;       // drop the problem's contact pairs (the bones still move)
 };
 
 struct TrialRunResult {
