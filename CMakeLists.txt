@@ -170,6 +170,30 @@ cosim_add_module(coupling coupling DEPS
   SUNDIALS::sunmatrixdense_static
   cosim_fem cosim_fem_io cosim_multibody cosim_emg)
 
+# Parameter sweeps (cosim sweep, sweep/SWEEP_FORMAT.md): cases run as child processes of the
+# cosim executable. With MPI (found above, or here when PETSc is off) the cases are handed
+# out over the ranks of `mpirun -np N cosim sweep ...`; without MPI the sweep runs serially.
+cosim_add_module(sweep sweep DEPS tinyxml2::tinyxml2)
+set(COSIM_WITH_MPI AUTO CACHE STRING "MPI for cosim sweep under mpirun (AUTO, ON, OFF)")
+set(COSIM_HAVE_MPI OFF)
+if(NOT COSIM_WITH_MPI STREQUAL "OFF")
+  if(NOT MPI_CXX_FOUND)
+    find_package(MPI COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    set(COSIM_HAVE_MPI ON)
+  elseif(COSIM_WITH_MPI STREQUAL "ON")
+    message(FATAL_ERROR "COSIM_WITH_MPI=ON but MPI was not found")
+  endif()
+endif()
+if(COSIM_HAVE_MPI)
+  target_link_libraries(cosim_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(cosim_sweep PRIVATE COSIM_SWEEP_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "cosim: sweeps under MPI ON")
+else()
+  message(STATUS "cosim: sweeps under MPI OFF (serial and Slurm only)")
+endif()
+
 # The model builder (cosim model build). TetGen (AGPL-3.0, Debian libtet1.5-dev) is
 # linked here only, never into cosim::fem.
 find_library(TETGEN_LIBRARY tet REQUIRED)
@@ -181,12 +205,39 @@ target_include_directories(cosim_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(cosim ${cli_srcs})
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
-target_link_libraries(cosim PRIVATE cosim_coupling cosim_experiments cosim_meshing)
+target_link_libraries(cosim PRIVATE cosim_coupling cosim_experiments cosim_meshing cosim_sweep)
 if(COSIM_HAVE_PETSC)
   target_link_libraries(cosim PRIVATE cosim_fem_petsc)
 endif()
 set_target_properties(cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS cosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The Python module `cosim` (python/, pybind11 from Debian's python3-pybind11), for
+# Python3_EXECUTABLE (default /usr/bin/python3: Debian's, with python3-numpy).
+set(COSIM_WITH_PYTHON AUTO CACHE STRING "Build the Python module (AUTO, ON, OFF)")
+set(COSIM_HAVE_PYTHON OFF)
+if(NOT COSIM_WITH_PYTHON STREQUAL "OFF")
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the cosim module is built for")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(COSIM_HAVE_PYTHON ON)
+  elseif(COSIM_WITH_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "COSIM_WITH_PYTHON=ON but Python 3 (development files) or pybind11 was not found")
+  endif()
+endif()
+if(COSIM_HAVE_PYTHON)
+  set(COSIM_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+      "Where `cmake --install` puts the cosim Python module (relative to the prefix)")
+  add_subdirectory(python)
+  message(STATUS "cosim: Python module ON (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION})")
+else()
+  message(STATUS "cosim: Python module OFF")
+endif()
 
 # Cross-module verification tests (tests/*_test.cc) and benchmarks.
 if(COSIM_BUILD_TESTS)

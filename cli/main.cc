@@ -19,6 +19,7 @@ int MaterialCommand(const Args&);    // cli/cmd_material.cc
 int ModelCommand(const Args&);       // cli/cmd_model.cc
 int TrialCommand(const Args&);       // cli/cmd_trial.cc
 int MocapCommand(const Args&);       // cli/cmd_mocap.cc
+int SweepCommand(const Args&);       // cli/cmd_sweep.cc
 }  // namespace cosim::cli
 
 namespace {
@@ -35,6 +36,7 @@ const Command kCommands[] = {
     {"model", "build an FE model from segmented surfaces and a skeleton", cosim::cli::ModelCommand},
     {"trial", "co-simulation of a trial: skeleton + EMG drive the FE muscles", cosim::cli::TrialCommand},
     {"mocap", "motion and analog files: what a C3D/TRC/MOT/STO/CSV holds, and its quirks", cosim::cli::MocapCommand},
+    {"sweep", "parameter sweeps: serial, under mpirun, or as a Slurm job array", cosim::cli::SweepCommand},
     {"version", "print the version", [](const cosim::cli::Args& args) {
        if (cosim::cli::WantsHelp(args)) std::printf("usage: cosim version\n");
        else std::printf("cosim 0.1.0\n");
