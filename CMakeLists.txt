@@ -266,6 +266,25 @@ if(COSIM_BUILD_TESTS AND COSIM_HAVE_PETSC)
     endforeach()
   endif()
 endif()
+# cosim sweep end to end (sweep/tests/sweep_cli.sh): restart, Slurm array by hand + merge, bad
+# input, and under mpirun with 2 and 4 processes, each against the serial sweep's summary.
+if(COSIM_BUILD_TESTS)
+  foreach(mode restart slurm errors)
+    add_test(NAME sweep.cli_${mode}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/tests/sweep_cli.sh $<TARGET_FILE:cosim> ${CMAKE_CURRENT_SOURCE_DIR} ${mode})
+    set_tests_properties(sweep.cli_${mode} PROPERTIES TIMEOUT 600)
+  endforeach()
+  if(COSIM_HAVE_MPI)
+    find_program(MPIRUN_EXE NAMES mpirun mpiexec)
+    if(MPIRUN_EXE)
+      foreach(np 2 4)
+        add_test(NAME sweep.MpiNp${np}EqualsSerial
+          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/tests/sweep_cli.sh $<TARGET_FILE:cosim> ${CMAKE_CURRENT_SOURCE_DIR} mpi ${np})
+        set_tests_properties(sweep.MpiNp${np}EqualsSerial PROPERTIES TIMEOUT 600 PROCESSORS 2)
+      endforeach()
+    endif()
+  endif()
+endif()
 # The installed package works for an outside project (find_package(cosim)).
 if(COSIM_BUILD_TESTS)
   add_test(NAME install.FindPackageConsumer
