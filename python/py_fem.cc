@@ -153,7 +153,13 @@ class Simulation {
       problem_->output.fields = keep;
       throw;
     }
+    const std::vector<std::string>& asked = names ? *names : keep;
     problem_->output.fields = keep;
+    if (std::find(asked.begin(), asked.end(), "displacement") != asked.end()) {
+      // written by the VTU writer itself, not by ComputeFields
+      fem::io::Field u{"displacement", 3, std::vector<double>(s.u.data(), s.u.data() + s.u.size())};
+      pf.insert(pf.begin(), std::move(u));
+    }
     pyb::dict d = FieldsDict(std::move(pf), problem_->model.mesh.NumNodes());
     pyb::dict c = FieldsDict(std::move(cf), problem_->model.mesh.NumElements());
     for (auto kv : c) d[kv.first] = kv.second;
