@@ -47,7 +47,7 @@ def test_transverse_equals_the_cli(cli, tmp_path):
 def test_calibration_and_material_check_equal_the_cli(cli, tmp_path):
     out = cli("experiment", "calibrate", "--force", "410.7", "--area", "1256.6").stdout
     tau = cosim.experiments.calibrate_tau_max(410.7, 1256.6)
-    assert tau == pytest.approx(float(out.split("tau_max = ")[1].split()[0]), rel=1e-6)  # printed with 6 digits
+    assert tau == pytest.approx(float(out.split("tau_max = ")[1].split()[0]), rel=2e-6)  # printed with 6 significant digits
     for preset, conv in (("muscle", "classic"), ("tendon", "febio")):
         csv = tmp_path / f"{preset}.csv"
         r = cli("material", "check", "--preset", preset, "--ogden-convention", conv, "--csv", csv, check=False)
