@@ -53,8 +53,16 @@ def read_sto_numpy(path):
 
 
 def read_csv_numpy(path):
-    """A CSV with a header line ('#' lines skipped): ({column: array})."""
+    """A CSV with a header line ('#' lines skipped): {column: array}; numeric columns as floats
+    (an empty cell is NaN), others as strings."""
     lines = [l for l in pathlib.Path(path).read_text().splitlines() if l.strip() and not l.startswith("#")]
     header = [h.strip() for h in lines[0].split(",")]
-    data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
-    return {h: data[:, i] for i, h in enumerate(header)}
+    cells = [[c.strip() for c in l.split(",")] for l in lines[1:]]
+    out = {}
+    for i, h in enumerate(header):
+        col = [row[i] for row in cells]
+        try:
+            out[h] = np.array([float(c) if c else np.nan for c in col])
+        except ValueError:
+            out[h] = np.array(col)
+    return out
