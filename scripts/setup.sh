@@ -20,6 +20,11 @@ packages=(
   libtet1.5-dev            # TetGen (tetrahedral meshes in cosim::meshing / cosim model build; AGPL-3.0, never linked into cosim::fem)
   libpetsc-real-dev        # optional PETSc backend: Krylov + AMG (GAMG, hypre), MUMPS, MPI runs
   openmpi-bin              # mpirun: distributed runs and their tests
+  libopenmpi-dev           # MPI for `mpirun -np N cosim sweep` (also pulled in by libpetsc-real-dev)
+  python3-dev pybind11-dev python3-pybind11  # the Python module `cosim` (python/), for /usr/bin/python3
+  python3-numpy            # numpy arrays in and out of the Python module
+  python3-pytest           # the Python tests (python/tests, ctest python.pytest)
+  python3-matplotlib       # examples/python/activation_sweep.py plots (Agg backend, PNG)
   libgtest-dev googletest  # tests
   libbenchmark-dev         # benchmarks
   clang-14 libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (fuzz/, the CI smoke run): -fsanitize=fuzzer needs clang
@@ -41,4 +46,22 @@ jobs="${COSIM_JOBS:-$(nproc)}"
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
+# `python3 -c "import cosim"` for Debian's python (/usr/bin/python3, which has python3-numpy):
+# a .pth file in its site-packages names build/python (PYTHONPATH=build/python does the same
+# for one shell). Without root or sudo, the user's site-packages instead.
+py=/usr/bin/python3
+if [ -x "$py" ] && compgen -G "$here/build/python/cosim*.so" > /dev/null; then
+  if [ "$(id -u)" -eq 0 ] || sudo -n true 2> /dev/null; then
+    site=$("$py" -c 'import site; print(site.getsitepackages()[0])')
+    SUDO=""
+    [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  else
+    site=$("$py" -m site --user-site)
+    SUDO=""
+  fi
+  $SUDO mkdir -p "$site"
+  echo "$here/build/python" | $SUDO tee "$site/cosim-build.pth" > /dev/null
+  "$py" -c "import cosim" || { echo "setup: $py cannot import cosim from $here/build/python" >&2; exit 1; }
+  echo "setup: $py imports cosim from $here/build/python ($site/cosim-build.pth)"
+fi
 echo "setup: build ready in $here/build (CLI: build/cosim)"
