@@ -435,7 +435,8 @@ MergeReport MergeSummary(const SweepSpec& spec, const std::string& out_dir, std:
         try {
           v = ReadOutputValue(o, CaseDir(out_dir, i));
         } catch (const SweepError& e) {
-          if (warnings) warnings->push_back(CaseName(i) + ": " + e.what());
+          // a failed case's missing outputs are expected (its status says so)
+          if (warnings && r.exit_code == 0) warnings->push_back(CaseName(i) + ": " + e.what());
         }
       }
       csv += "," + v;

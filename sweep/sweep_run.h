@@ -102,7 +102,8 @@ struct MergeReport {
 // <out>/summary.csv: case, the parameters, status (exit code, empty if not finished),
 // then the outputs (copied as written by the case, empty when absent). Written through a
 // temporary file renamed into place. An output that cannot be found in a finished case
-// is an empty cell and a warning (in `warnings`) naming the case, file and column.
+// is an empty cell, and for a case that exited 0 a warning (in `warnings`) naming the case,
+// file and column.
 MergeReport MergeSummary(const SweepSpec& spec, const std::string& out_dir,
                          std::vector<std::string>* warnings);
 
