@@ -112,19 +112,14 @@ class Simulation {
   }
 
   fem::RunResult Run(std::optional<pyb::function> callback) {
-    pyb::object self_cb = callback ? *callback : pyb::object(pyb::none());
-    const fem::State* current = nullptr;
     auto observer = [&](const fem::State& s, const fem::StepReport& rep) {
       ++steps_;
       session_->Write(s, steps_, session_->IsOutputStep(s, steps_));
-      if (callback) {
+      if (callback) {  // a snapshot of the state; a Python exception stops the run and propagates
         pyb::gil_scoped_acquire acquire;
-        current = &s;
         (*callback)(fem::State(s), rep);
-        current = nullptr;
       }
     };
-    (void)current;
     fem::RunResult result;
     {
       pyb::gil_scoped_release release;
