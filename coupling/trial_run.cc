@@ -668,15 +668,21 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   co.dt_min = so.step.dt_min;
   co.easy_iterations = so.step.easy_iterations;
   if (opt.verbose)
-    co.on_attempt = [&log](const fem::StepReport& r) {
+    co.on_attempt = [&log, &fe](const fem::StepReport& r) {
       log << "  FE t = " << Fmt(r.time, 8) << " dt = " << Fmt(r.dt, 4) << (r.converged ? " converged" : " FAILED")
           << ", " << r.iterations << " iterations, " << r.factorizations << " factorisations ("
           << (r.linear_method.empty() ? "-" : r.linear_method) << "), residual [N]:";
       for (double x : r.residual_history) log << " " << Fmt(x, 3);
       if (!r.converged) log << " (" << r.reason << ")";
-      else if (r.stabilization_energy > 0)
-        log << "; stabilisation dissipated " << Fmt(r.stabilization_energy, 3) << " mJ (strain energy " << Fmt(r.energy, 4)
-            << " mJ)";
+      if (r.converged) {
+        log << "; energy " << Fmt(r.energy, 4) << " mJ";
+        if (r.stabilization_energy > 0) log << ", stabilisation dissipated " << Fmt(r.stabilization_energy, 3) << " mJ";
+        // The contact pairs in touch (active points, deepest penetration).
+        if (fe.contact())
+          for (const fem::ContactPairReport& c : fe.contact()->PairReports())
+            if (c.active_points > 0)
+              log << "; " << c.name << " " << c.active_points << " points, " << Fmt(c.max_penetration, 3) << " mm";
+      }
       log << "\n";
       log.flush();
     };
