@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 #include <zlib.h>
@@ -57,12 +59,13 @@ struct View {
   }
 };
 
+// ambient: the darkest shade (a facet seen edge-on); 1 = no shading.
 void Triangle(Canvas& c, const View& v, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& d,
-              const Eigen::Vector3d& colour) {
+              const Eigen::Vector3d& colour, double ambient = 0.35) {
   const Eigen::Vector3d n = (v.R * (b - a)).cross(v.R * (d - a));
   if (n.norm() == 0) return;
   const Eigen::Vector3d light = Eigen::Vector3d(0.3, 0.5, 1.0).normalized();
-  const double shade = 0.35 + 0.65 * std::abs(n.normalized().dot(light));
+  const double shade = ambient + (1 - ambient) * std::abs(n.normalized().dot(light));
   const Eigen::Vector3d col = colour * shade;
   const Eigen::Vector3d p0 = v.Screen(a), p1 = v.Screen(b), p2 = v.Screen(d);
   const int x0 = std::max(0, static_cast<int>(std::floor(std::min({p0.x(), p1.x(), p2.x()}))));
@@ -94,7 +97,177 @@ void Line(Canvas& c, const View& v, const Eigen::Vector3d& a, const Eigen::Vecto
   }
 }
 
+// Ground axes: X anterior, Y up, Z right. Rows: screen x, screen y (up), towards the viewer.
+Eigen::Matrix3d ViewRotation(const std::string& name) {
+  Eigen::Matrix3d m;
+  const Eigen::RowVector3d X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
+  if (name == "anterior") {  // from the front: the subject's right on the left, as a person facing us
+    m << -Z, Y, X;
+  } else if (name == "lateral") {  // from the right: anterior to the right
+    m << X, Y, Z;
+  } else if (name == "posterior") {  // from behind: the subject's right on the right
+    m << Z, Y, -X;
+  } else if (name == "superior") {  // from above: anterior up, the subject's right on the right
+    m << Z, X, Y;
+  } else {
+    throw std::invalid_argument("render: unknown view '" + name + "' (anterior, lateral, posterior, superior)");
+  }
+  return m;
+}
+
+// A 5 x 7 pixel font for the colour bar's numbers: seven rows of five per glyph, top down.
+const char* const* Glyph(char ch) {
+  static const char* const kD0[7] = {" ### ", "#   #", "#  ##", "# # #", "##  #", "#   #", " ### "};
+  static const char* const kD1[7] = {"  #  ", " ##  ", "  #  ", "  #  ", "  #  ", "  #  ", " ### "};
+  static const char* const kD2[7] = {" ### ", "#   #", "    #", "   # ", "  #  ", " #   ", "#####"};
+  static const char* const kD3[7] = {"#####", "   # ", "  #  ", "   # ", "    #", "#   #", " ### "};
+  static const char* const kD4[7] = {"   # ", "  ## ", " # # ", "#  # ", "#####", "   # ", "   # "};
+  static const char* const kD5[7] = {"#####", "#    ", "#### ", "    #", "    #", "#   #", " ### "};
+  static const char* const kD6[7] = {"  ## ", " #   ", "#    ", "#### ", "#   #", "#   #", " ### "};
+  static const char* const kD7[7] = {"#####", "    #", "   # ", "  #  ", " #   ", " #   ", " #   "};
+  static const char* const kD8[7] = {" ### ", "#   #", "#   #", " ### ", "#   #", "#   #", " ### "};
+  static const char* const kD9[7] = {" ### ", "#   #", "#   #", " ####", "    #", "   # ", " ##  "};
+  static const char* const kDot[7] = {"     ", "     ", "     ", "     ", "     ", " ##  ", " ##  "};
+  static const char* const kMinus[7] = {"     ", "     ", "     ", " ### ", "     ", "     ", "     "};
+  static const char* const kPlus[7] = {"     ", "  #  ", "  #  ", "#####", "  #  ", "  #  ", "     "};
+  static const char* const kE[7] = {"     ", "     ", " ### ", "#   #", "#####", "#    ", " ### "};
+  switch (ch) {
+    case '0': return kD0;
+    case '1': return kD1;
+    case '2': return kD2;
+    case '3': return kD3;
+    case '4': return kD4;
+    case '5': return kD5;
+    case '6': return kD6;
+    case '7': return kD7;
+    case '8': return kD8;
+    case '9': return kD9;
+    case '.': return kDot;
+    case '-': return kMinus;
+    case '+': return kPlus;
+    case 'e': return kE;
+    default: return nullptr;
+  }
+}
+
+// Draws `text` with its top-left corner at (x, y), each font pixel `px` image pixels.
+void DrawText(Image& im, int x, int y, const std::string& text, int px, const Eigen::Vector3d& colour) {
+  for (char ch : text) {
+    if (const char* const* g = Glyph(ch)) {
+      for (int r = 0; r < 7; ++r)
+        for (int col = 0; col < 5; ++col) {
+          if (g[r][col] != '#') continue;
+          for (int dy = 0; dy < px; ++dy)
+            for (int dx = 0; dx < px; ++dx) {
+              const int X = x + col * px + dx, Y = y + r * px + dy;
+              if (X < 0 || Y < 0 || X >= im.width || Y >= im.height) continue;
+              for (int k = 0; k < 3; ++k)
+                im.rgb[3 * (static_cast<size_t>(Y) * im.width + X) + k] =
+                    static_cast<unsigned char>(std::clamp(colour[k], 0.0, 1.0) * 255);
+            }
+        }
+    }
+    x += 6 * px;
+  }
+}
+
+std::string BarNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v == 0 ? 0.0 : v);
+  return b;
+}
+
 }  // namespace
+
+Eigen::Vector3d FieldColour(double t) {
+  // Viridis at 0, 1/4, 1/2, 3/4, 1 (#440154 #3b528b #21918c #5ec962 #fde725), linear between.
+  static const Eigen::Vector3d k[5] = {{0x44, 0x01, 0x54}, {0x3b, 0x52, 0x8b}, {0x21, 0x91, 0x8c},
+                                       {0x5e, 0xc9, 0x62}, {0xfd, 0xe7, 0x25}};
+  if (!std::isfinite(t)) t = 0;
+  t = std::clamp(t, 0.0, 1.0) * 4;
+  const int i = std::min(3, static_cast<int>(std::floor(t)));
+  return (k[i] + (t - i) * (k[i + 1] - k[i])) / 255.0;
+}
+
+Image RenderFieldImage(const std::vector<fem::TriSurface>& bones, const fem::Mesh& mesh,
+                       const Eigen::MatrixXd& displacement, const std::vector<double>& values,
+                       const Eigen::Matrix3d& R_GF, const FieldImageOptions& o) {
+  if (displacement.size() != 0 && (displacement.rows() != mesh.NumNodes() || displacement.cols() != 3))
+    throw std::invalid_argument("RenderFieldImage: displacement is " + std::to_string(displacement.rows()) + " x " +
+                                std::to_string(displacement.cols()) + ", the mesh has " +
+                                std::to_string(mesh.NumNodes()) + " nodes");
+  if (static_cast<int>(values.size()) != mesh.NumElements())
+    throw std::invalid_argument("RenderFieldImage: " + std::to_string(values.size()) + " element values, the mesh has " +
+                                std::to_string(mesh.NumElements()) + " elements");
+  if (o.views.empty()) throw std::invalid_argument("RenderFieldImage: no views");
+  std::vector<Eigen::Matrix3d> rot;
+  for (const std::string& v : o.views) rot.push_back(ViewRotation(v));
+  std::vector<Eigen::Vector3d> x(mesh.nodes);
+  if (displacement.size() != 0)
+    for (int i = 0; i < mesh.NumNodes(); ++i) x[i] += displacement.row(i).transpose();
+  double lo = o.lo, hi = o.hi;
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    double a = std::numeric_limits<double>::infinity(), b = -a;
+    for (double v : values)
+      if (std::isfinite(v)) a = std::min(a, v), b = std::max(b, v);
+    if (!std::isfinite(lo)) lo = std::isfinite(a) ? a : 0;
+    if (!std::isfinite(hi)) hi = std::isfinite(b) ? b : 1;
+  }
+  if (!(hi > lo)) hi = lo + 1e-9 * std::max(1.0, std::abs(lo));
+  Eigen::Vector3d blo = o.box_lo, bhi = o.box_hi;
+  if (!blo.allFinite() || !bhi.allFinite()) {
+    blo = Eigen::Vector3d::Constant(1e300), bhi = -blo;
+    for (const auto& p : x) blo = blo.cwiseMin(p), bhi = bhi.cwiseMax(p);
+    for (const auto& s : bones)
+      for (const auto& p : s.vertices) blo = blo.cwiseMin(p), bhi = bhi.cwiseMax(p);
+    if (!blo.allFinite() || !bhi.allFinite()) blo.setZero(), bhi.setOnes();
+  }
+  const Eigen::Vector3d centre = 0.5 * (blo + bhi);
+  const double extent = std::max(1e-9, (bhi - blo).maxCoeff());
+  const int bar_w = o.colour_bar ? 130 : 0;
+  const int nv = static_cast<int>(rot.size());
+  const double view_w = static_cast<double>(o.width - bar_w) / nv;
+  const double scale = 0.92 * std::min(view_w, static_cast<double>(o.height)) / extent;
+  Canvas c(o.width, o.height);
+  const std::vector<fem::Facet> boundary = fem::BoundaryFacets(mesh);
+  const Eigen::Vector3d bone_colour(0.86, 0.85, 0.82), none(0.7, 0.7, 0.72);
+  for (int k = 0; k < nv; ++k) {
+    const View v{rot[k] * R_GF, centre, scale, static_cast<int>((k + 0.5) * view_w), o.height / 2};
+    for (const auto& s : bones)
+      for (const auto& t : s.triangles) Triangle(c, v, s.vertices[t[0]], s.vertices[t[1]], s.vertices[t[2]], bone_colour);
+    for (const auto& f : boundary) {
+      const double val = values[f.element];
+      const Eigen::Vector3d col = std::isfinite(val) ? FieldColour((val - lo) / (hi - lo)) : none;
+      const auto& n = f.nodes;
+      if (f.num_nodes == 6) {
+        Triangle(c, v, x[n[0]], x[n[3]], x[n[5]], col, 0.6);
+        Triangle(c, v, x[n[3]], x[n[1]], x[n[4]], col, 0.6);
+        Triangle(c, v, x[n[5]], x[n[4]], x[n[2]], col, 0.6);
+        Triangle(c, v, x[n[3]], x[n[4]], x[n[5]], col, 0.6);
+      } else {
+        Triangle(c, v, x[n[0]], x[n[1]], x[n[2]], col, 0.6);
+      }
+    }
+  }
+  if (o.colour_bar) {
+    // Bar: 24 px wide, from 10 % to 90 % of the height; lo at the bottom.
+    const int bx = o.width - bar_w + 16, by0 = o.height / 10, by1 = o.height - o.height / 10;
+    const Eigen::Vector3d black(0, 0, 0);
+    for (int y = by0; y <= by1; ++y) {
+      const Eigen::Vector3d col = FieldColour(static_cast<double>(by1 - y) / std::max(1, by1 - by0));
+      for (int xx = bx; xx < bx + 24; ++xx)
+        for (int k = 0; k < 3; ++k)
+          c.img.rgb[3 * (static_cast<size_t>(y) * o.width + xx) + k] = static_cast<unsigned char>(col[k] * 255);
+    }
+    for (int i = 0; i <= 4; ++i) {
+      const int y = by1 - static_cast<int>(std::lround(i * (by1 - by0) / 4.0));
+      for (int xx = bx + 24; xx < bx + 30; ++xx)
+        for (int k = 0; k < 3; ++k) c.img.rgb[3 * (static_cast<size_t>(y) * o.width + xx) + k] = 0;
+      DrawText(c.img, bx + 34, y - 7, BarNumber(lo + (hi - lo) * i / 4.0), 2, black);
+    }
+  }
+  return c.img;
+}
 
 void WritePng(const std::string& path, const Image& im) {
   std::string raw;

@@ -3,6 +3,7 @@
 // VTK PolyData (.vtp, ASCII) writer for surfaces.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +32,33 @@ void WritePng(const std::string& path, const Image& image);
 void RenderModelPng(const std::string& path, const std::vector<fem::TriSurface>& bones, const fem::Mesh& mesh,
                     const std::vector<std::pair<int, int>>& mtu_elements, const Eigen::Matrix3d& R_GF,
                     int width = 1800, int height = 800);
+
+// A deformed FE mesh coloured by an element field (e.g. fibre stretch), with the bones, seen
+// from one or more sides, and a colour bar: the trial report's snapshots.
+struct FieldImageOptions {
+  int width = 1500, height = 520;
+  // Colour range of the field; NaN: the values' min and max. Values outside are clamped.
+  double lo = std::nan(""), hi = std::nan("");
+  // Views side by side, each one of "anterior", "lateral" (from the right), "posterior",
+  // "superior" (from above, anterior up); an unknown name is std::invalid_argument.
+  std::vector<std::string> views = {"anterior", "lateral", "posterior"};
+  bool colour_bar = true;  // viridis bar at the right with lo, hi and three ticks between
+  // The box framed by every view [mm, FE frame]; NaN: the box of this mesh and the bones.
+  // Give the same box to a series of pictures so that they share scale and centre.
+  Eigen::Vector3d box_lo = Eigen::Vector3d::Constant(std::nan("")), box_hi = Eigen::Vector3d::Constant(std::nan(""));
+};
+
+// Viridis-like colour of t in [0, 1] (clamped), RGB in [0, 1].
+Eigen::Vector3d FieldColour(double t);
+
+// Draws the boundary of `mesh` moved by `displacement` (NumNodes() x 3 [mm]; empty: the
+// reference configuration), each facet in the colour of its element's value in
+// `element_values` (NumElements() values; a non-finite value is drawn grey), and the
+// `bones` (light grey, already at their current pose). R_GF as in RenderModelPng.
+// Throws std::invalid_argument when the sizes do not match the mesh.
+Image RenderFieldImage(const std::vector<fem::TriSurface>& bones, const fem::Mesh& mesh,
+                       const Eigen::MatrixXd& displacement, const std::vector<double>& element_values,
+                       const Eigen::Matrix3d& R_GF, const FieldImageOptions& options = {});
 
 // ASCII VTK PolyData of a triangle surface.
 void WriteVtp(const std::string& path, const fem::TriSurface& s);
