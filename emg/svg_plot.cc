@@ -117,9 +117,10 @@ void Panel(std::ostream& s, const std::vector<PlotSeries>& series, const PlotOpt
       if (std::isfinite(b.lo[i]) && std::isfinite(b.hi[i])) take(b.x[i], b.lo[i]), take(b.x[i], b.hi[i]);
   if (!std::isfinite(x0)) { x0 = 0; x1 = 1; y0 = 0; y1 = 1; }
   for (const auto& c : o.corridors)
-    if (std::isfinite(c.y_lo) && std::isfinite(c.y_hi)) {
-      y0 = std::min(y0, std::min(c.y_lo, c.y_hi));
-      y1 = std::max(y1, std::max(c.y_lo, c.y_hi));
+    if (std::isfinite(c.y_lo) && std::isfinite(c.y_hi)) {  // with a margin, so that its edges show
+      const double m = 0.1 * std::abs(c.y_hi - c.y_lo);
+      y0 = std::min(y0, std::min(c.y_lo, c.y_hi) - m);
+      y1 = std::max(y1, std::max(c.y_lo, c.y_hi) + m);
     }
   const bool fx = o.fixed_x && std::isfinite(o.x_min) && std::isfinite(o.x_max) && o.x_max > o.x_min;
   const bool fy = o.fixed_y && std::isfinite(o.y_min) && std::isfinite(o.y_max) && o.y_max > o.y_min;
@@ -182,7 +183,9 @@ void Panel(std::ostream& s, const std::vector<PlotSeries>& series, const PlotOpt
   auto px = [&](double x) { return L + (x - x0) / (x1 - x0) * pw; };
   auto py = [&](double y) { return T + (1 - (y - y0) / (y1 - y0)) * ph; };
 
-  s << "<rect x=\"" << ox << "\" y=\"" << oy << "\" width=\"" << W << "\" height=\"" << H << "\" fill=\"white\"/>\n";
+  // One group per panel, its first element the panel's rectangle (its text stays inside it).
+  s << "<g class=\"panel\">\n<rect x=\"" << ox << "\" y=\"" << oy << "\" width=\"" << W << "\" height=\"" << H
+    << "\" fill=\"white\"/>\n";
   if (!o.title.empty())
     s << Text(ox + W / 2, oy + 24, "middle", Fit(o.title, kTitleFont, W - 16), o.title, " font-size=\"16\"");
   // Grid and ticks.
@@ -286,6 +289,7 @@ void Panel(std::ostream& s, const std::vector<PlotSeries>& series, const PlotOpt
         << e.colour << "\" fill-opacity=\"" << e.opacity << "\"/>\n";
     s << Text(lx + kSwatch + kGap, ly + 4, "", Fit(e.label, kFont, text_max), e.label);
   }
+  s << "</g>\n";
 }
 
 std::string Header(double W, double H) {

@@ -65,7 +65,27 @@ std::vector<TextBox> TextBoxes(const std::string& svg) {
   return out;
 }
 
+// Each panel's text inside the panel's rectangle (the first element of its <g class="panel">).
+void ExpectTextInsideEachPanel(const std::string& svg, const std::string& what) {
+  static const std::regex kPanel(R"re(<g class="panel">\n<rect x="([0-9.]+)" y="([0-9.]+)" width="([0-9.]+)" height="([0-9.]+)")re");
+  int panels = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), kPanel); it != std::sregex_iterator(); ++it, ++panels) {
+    const double x = std::stod((*it)[1]), y = std::stod((*it)[2]), w = std::stod((*it)[3]), h = std::stod((*it)[4]);
+    const size_t from = it->position(0);
+    size_t to = svg.find("<g class=\"panel\">", from + 1);  // panels follow one another
+    if (to == std::string::npos) to = svg.find("</svg>", from);
+    for (const TextBox& b : TextBoxes(svg.substr(from, to - from))) {
+      EXPECT_GE(b.left, x) << what << " panel " << panels << ": '" << b.text << "'";
+      EXPECT_LE(b.right, x + w) << what << " panel " << panels << ": '" << b.text << "'";
+      EXPECT_GE(b.top, y) << what << " panel " << panels << ": '" << b.text << "'";
+      EXPECT_LE(b.bottom, y + h) << what << " panel " << panels << ": '" << b.text << "'";
+    }
+  }
+  EXPECT_GT(panels, 0) << what;
+}
+
 void ExpectAllTextInside(const std::string& svg, const std::string& what) {
+  ExpectTextInsideEachPanel(svg, what);
   std::smatch m;
   ASSERT_TRUE(std::regex_search(svg, m, std::regex(R"re(viewBox="0 0 ([0-9.]+) ([0-9.]+)")re"))) << what;
   const double W = std::stod(m[1]), H = std::stod(m[2]);
