@@ -10,6 +10,7 @@ project(cosim VERSION 0.1.0 LANGUAGES C CXX)
 #   cosim::emg        EMG signal processing (no FE, no Simbody)
 #   cosim::coupling   activation dynamics (SUNDIALS) and the co-simulation loop
 #   cosim::meshing    model builder: surface repair, remeshing, TetGen, registration
+#   cosim::report     the per-run HTML report of a trial (plots, snapshots)
 #   cosim             one command-line executable over the libraries
 
 set(CMAKE_CXX_STANDARD 20)
@@ -200,12 +201,14 @@ find_library(TETGEN_LIBRARY tet REQUIRED)
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 cosim_add_module(meshing meshing DEPS cosim_fem cosim_fem_io cosim_multibody ${TETGEN_LIBRARY})
 target_include_directories(cosim_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
+# The per-run HTML report of a trial (cosim trial report): SVG plots and model snapshots.
+cosim_add_module(report report DEPS cosim_coupling cosim_meshing cosim_emg cosim_mocap cosim_fem_io tinyxml2::tinyxml2)
 
 # The command-line tool.
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(cosim ${cli_srcs})
 target_compile_options(cosim PRIVATE ${COSIM_WARNINGS})
-target_link_libraries(cosim PRIVATE cosim_coupling cosim_experiments cosim_meshing cosim_sweep)
+target_link_libraries(cosim PRIVATE cosim_coupling cosim_experiments cosim_meshing cosim_sweep cosim_report)
 if(COSIM_HAVE_PETSC)
   target_link_libraries(cosim PRIVATE cosim_fem_petsc)
 endif()
@@ -245,7 +248,7 @@ if(COSIM_BUILD_TESTS)
   if(xtests)
     add_executable(integration_tests ${xtests})
     target_compile_options(integration_tests PRIVATE ${COSIM_WARNINGS})
-    target_link_libraries(integration_tests PRIVATE cosim_coupling cosim_experiments cosim_meshing GTest::gtest GTest::gtest_main)
+    target_link_libraries(integration_tests PRIVATE cosim_coupling cosim_experiments cosim_meshing cosim_report GTest::gtest GTest::gtest_main)
     target_compile_definitions(integration_tests PRIVATE
       COSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       COSIM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"

@@ -2,6 +2,9 @@
 // EMG and FE muscles) from its trial file (coupling/TRIAL_FORMAT.md).
 // Exit 0 when the trial completed, 1 on bad input or a failed step (the
 // outputs of the converged steps are kept), 2 on a usage error.
+// `cosim trial report DIR [...]`: the HTML report of a trial output folder
+// (coupling/TRIAL_FORMAT.md, "Report"); exit 0 when written (also for a failed
+// run), 1 on missing or bad input, 2 on a usage error.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -9,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/numbers.h"
 #include "coupling/trial_run.h"
+#include "report/trial_report.h"
 
 namespace cosim::cli {
 
@@ -31,7 +35,62 @@ void Usage(std::FILE* to) {
                "  --quiet        no progress lines\n"
                "  --verbose      every FE attempt: iterations and residual history\n"
                "  --dry-run      the skeleton (scaling, IK: ik.mot), the cycle and the EMG\n"
-               "                 (excitation.sto) only, no FE steps\n");
+               "                 (excitation.sto) only, no FE steps\n"
+               "\n"
+               "usage: cosim trial report DIR [--out FILE.html] [--compare DIR2] [--frames frames.txt]\n"
+               "                          [--no-snapshots]\n"
+               "  DIR            a trial output folder (cosim trial run --out DIR; also a failed,\n"
+               "                 interrupted or dry run)\n"
+               "  --out FILE     the page (default DIR/report/report.html); PNG snapshots beside it\n"
+               "  --compare DIR2 a second run of the trial (e.g. --passive): line-of-action\n"
+               "                 distances and MTU stretch differences at common times\n"
+               "  --frames F     frames.txt of the model (cosim model build): FE frame -> ground\n"
+               "                 rotation for the snapshot views (default: the shoulder model's)\n"
+               "  --no-snapshots no PNG snapshots of the model (plots and tables only)\n");
+}
+
+int ReportCommand(const Args& args) {
+  std::string dir;
+  report::ReportOptions o;
+  try {
+    for (size_t i = 1; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&]() -> const std::string& {
+        if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+        return args[++i];
+      };
+      if (a == "--out") {
+        o.out_html = value();
+      } else if (a == "--compare") {
+        o.compare_dir = value();
+      } else if (a == "--frames") {
+        o.frames_path = value();
+      } else if (a == "--no-snapshots") {
+        o.snapshots = false;
+      } else if (!a.empty() && a[0] != '-' && dir.empty()) {
+        dir = a;
+      } else {
+        throw std::invalid_argument("unexpected argument '" + a + "'");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "cosim trial report: %s\n", e.what());
+    return 2;
+  }
+  if (dir.empty()) {
+    std::fprintf(stderr, "cosim trial report: needs the trial output folder DIR\n");
+    Usage(stderr);
+    return 2;
+  }
+  try {
+    const report::ReportResult r = report::WriteTrialReport(dir, o);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "cosim trial report: warning: %s\n", w.c_str());
+    std::printf("wrote %s (%zu snapshots)\n", r.html_path.c_str(), r.png_paths.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cosim trial report: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
 }
 }  // namespace
 
@@ -44,6 +103,7 @@ int TrialCommand(const Args& args) {
     Usage(stdout);
     return 0;
   }
+  if (args[0] == "report") return ReportCommand(args);
   if (args[0] != "run") {
     std::fprintf(stderr, "cosim trial: unknown sub-command '%s'\n", args[0].c_str());
     Usage(stderr);
