@@ -28,6 +28,7 @@ packages=(
   libgtest-dev googletest  # tests
   libbenchmark-dev         # benchmarks
   clang-14 libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (fuzz/, the CI smoke run): -fsanitize=fuzzer needs clang
+  chromium fonts-dejavu-core  # headless browser + its sans-serif: the trial report test renders the page and screenshots it (tests/report_cli_test.cc; the plot layout estimates DejaVu Sans widths)
 )
 missing=()
 for p in "${packages[@]}"; do
