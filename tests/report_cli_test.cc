@@ -110,10 +110,14 @@ Png DecodePng(const std::string& f) {
 void CheckInChromium(const ScratchDir& d, const std::string& html, int images) {
   const std::string chromium = Chromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): no browser check";
-  const std::string flags = " --headless --no-sandbox --disable-gpu --hide-scrollbars --user-data-dir=" + (d / "chrome") +
+  // Chromium keeps its profile, crash-report settings and caches in the scratch folder too.
+  const std::string env = "HOME=" + (d / "chrome") + " XDG_CONFIG_HOME=" + (d / "chrome/config") +
+                          " XDG_CACHE_HOME=" + (d / "chrome/cache") + " ";
+  const std::string flags = " --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run "
+                            "--disable-breakpad --disable-crash-reporter --user-data-dir=" + (d / "chrome/profile") +
                             " --window-size=1400,3000 ";
   const std::string shot = d / "shot.png";
-  ASSERT_EQ(Shell("timeout 180 " + chromium + flags + "--screenshot=" + shot + " file://" + html + " > " +
+  ASSERT_EQ(Shell(env + "timeout 180 " + chromium + flags + "--screenshot=" + shot + " file://" + html + " > " +
                   (d / "chromium.log") + " 2>&1"),
             0)
       << Slurp(d / "chromium.log");
@@ -156,7 +160,7 @@ window.addEventListener('load', function () {
   page.insert(body, script);
   const std::string check = (fs::path(html).parent_path() / "check.html").string();
   std::ofstream(check) << page;
-  ASSERT_EQ(Shell("timeout 180 " + chromium + flags + "--virtual-time-budget=10000 --dump-dom file://" + check + " > " +
+  ASSERT_EQ(Shell(env + "timeout 180 " + chromium + flags + "--virtual-time-budget=10000 --dump-dom file://" + check + " > " +
                   (d / "dom.html") + " 2> " + (d / "chromium_dom.log")),
             0)
       << Slurp(d / "chromium_dom.log");
