@@ -105,6 +105,15 @@ TEST(Csv, ReadsByColumnNameAndNamesFileLineAndColumnOfABadValue) {
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("cut.csv:3"), std::string::npos) << w[0];
   EXPECT_NE(ErrorOf([&] { ReadMuscles(d / "none.csv", &w); }).find("none.csv: cannot open"), std::string::npos);
+  // An empty file (the runner writes the header with the first step's rows) has no rows; a
+  // file with only comments has no header: an error.
+  std::ofstream(d / "empty.csv") << "";
+  w.clear();
+  EXPECT_TRUE(ReadMuscles(d / "empty.csv", &w).empty());
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("empty.csv: empty"), std::string::npos);
+  std::ofstream(d / "comments.csv") << "# only a comment\n";
+  EXPECT_NE(ErrorOf([&] { ReadMuscles(d / "comments.csv", &w); }).find("comments.csv: no header line"), std::string::npos);
 }
 
 TEST(Csv, LinesOfActionAreGroupedAndMustBeInOrder) {

@@ -97,7 +97,15 @@ class Csv {
         if (warnings) warnings->push_back(std::string(e.what()) + " (an incomplete last line, left out)");
       }
     }
-    if (!header) throw ReportError(path_ + ": no header line (expected the columns " + Join() + ")");
+    if (!header) {
+      // The runner writes the headers with the first converged step's rows: a run that stopped
+      // before it leaves the file empty.
+      if (Trim(text_).empty()) {
+        if (warnings) warnings->push_back(path_ + ": empty (no step was written)");
+        return;
+      }
+      throw ReportError(path_ + ": no header line (expected the columns " + Join() + ")");
+    }
   }
   double Num(const std::vector<std::string>& v, size_t i) const {
     const std::string& s = v[i];
@@ -537,7 +545,14 @@ TrialOutput ReadTrialOutput(const std::string& dir) {
   o.muscles = ReadMuscles(need("muscles.csv"), &o.warnings);
   o.fibres = ReadFibreStretch(need("fiber_stretch.csv"), &o.warnings);
   o.lines = ReadLinesOfAction(need("lines_of_action.csv"), &o.warnings);
-  if (o.pvd_path.empty()) need((o.summary.name.empty() ? std::string("<name>") : o.summary.name) + ".pvd");
+  if (o.pvd_path.empty()) {
+    const std::string pvd = (o.summary.name.empty() ? std::string("<name>") : o.summary.name) + ".pvd";
+    // A run killed (or failed) before its first output has no PVD yet: a page without snapshots.
+    if (!o.summary.failed()) need(pvd);
+    o.warnings.push_back((o.summary.name.empty() ? dir + ": no .pvd series" : file(pvd) + ": missing") +
+                         " (the run stopped before its first output): no snapshots");
+    return o;
+  }
   o.frames = ReadPvd(o.pvd_path);
   return o;
 }

@@ -92,7 +92,8 @@ fem::TriSurface ReadSurfaceVtu(const std::string& path);
 // Everything a report reads from one folder. Files that a run of its kind must have are
 // required (ReportError naming the missing file): summary.txt (unless the FE files show an
 // interrupted run), excitation.sto and ik.mot; for an FE run (not a dry run) also
-// muscles.csv, fiber_stretch.csv, lines_of_action.csv and <name>.pvd.
+// muscles.csv, fiber_stretch.csv, lines_of_action.csv and <name>.pvd (the PVD not for a
+// failed or interrupted run: one that stopped before its first output has none).
 struct TrialOutput {
   std::string dir;
   TrialSummary summary;

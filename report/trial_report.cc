@@ -534,7 +534,7 @@ void SnapshotSection(Page& p, const TrialOutput& o, const ReportOptions& opt, co
   std::vector<std::string> labels;
   const std::vector<int> idx = KeyMoments(o, &labels);
   if (idx.empty()) {
-    p.Note("The PVD lists no output: no snapshot.");
+    p.Note(o.pvd_path.empty() ? "No PVD series in the folder: no snapshot." : "The PVD lists no output: no snapshot.");
     return;
   }
   Eigen::Matrix3d R_GF;
@@ -682,7 +682,7 @@ ReportResult WriteTrialReport(const std::string& dir, const ReportOptions& opt) 
   p.Section("summary", "Summary", "From " + sm.path + (sm.present ? "" : " (missing)") + ".");
   {
     std::ostringstream s;
-    s << "<table id=\"summary-table\">\n" << Row("trial", "trial", sm.name) << Row("folder", "folder", dir)
+    s << "<table id=\"summary-table\">\n" << Row("trial", "trial", sm.name.empty() ? "-" : sm.name) << Row("folder", "folder", dir)
       << Row("status", "status", sm.status);
     if (!sm.reason.empty()) s << Row("reason", "where and why", sm.reason);
     for (const auto& [k, v] : sm.numbers) s << Row(k, k, v);
