@@ -176,7 +176,8 @@ std::vector<int> KeyMoments(const TrialOutput& o, std::vector<std::string>* labe
   const std::string end_label = failed ? "end: the last converged state" : "end: the last output";
   if (n >= 2) pick(n - 1, end_label);
   if (std::isfinite(t_peak))
-    pick(nearest_unused(t_peak), "peak activation (mean over the muscles " + Num(a_peak) + " at t = " + Num(t_peak) + " s)");
+    pick(nearest_unused(t_peak), "the output nearest to the peak activation (mean over the muscles " + Num(a_peak) +
+                                     " at t = " + Num(t_peak) + " s)");
   pick(nearest_unused(0.5 * (o.frames.front().time + o.frames.back().time)), "middle of the computed span");
   std::sort(picked.begin(), picked.end());
   std::vector<int> idx;
