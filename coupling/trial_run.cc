@@ -312,6 +312,7 @@ struct Writers {
           << "time,muscle,bundle,point,x,y,z\n";
     bones << "# per bone and step: the motion from q_ref in the FE frame (rotation row-major, translation [mm])\n"
           << "time,bone,r00,r01,r02,r10,r11,r12,r20,r21,r22,tx,ty,tz\n";
+    Flush();  // the headers at once: a run still positioning has well-formed, empty tables
   }
   void Flush() {
     muscles.flush();
@@ -841,6 +842,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     if (opt.max_steps >= 0 && step >= opt.max_steps) break;
   }
   res.completed = res.reason.empty() && (opt.max_steps < 0 || step == n_cyc);
+  res.simulated_s = std::max(0.0, loop.state().time - t_cycle);  // what was computed, not what was planned
   res.wall_s = Now() - wall0;
   // Summary.
   std::ostringstream s;
