@@ -13,19 +13,7 @@
 namespace cosim::emg {
 namespace {
 
-std::string Escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+std::string Escape(const std::string& s) { return XmlEscape(s); }
 
 double NiceStep(double range, int target) {
   const double raw = range / std::max(1, target);
@@ -354,6 +342,20 @@ void WriteSvgLinePlot(const std::string& path, const std::vector<PlotSeries>& se
                       const PlotOptions& options) {
   const std::string text = SvgLinePlot(series, options);
   mocap::WriteFileAtomically(path, "SVG", [&](std::ostream& out) { out << text; });
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
 }
 
 }  // namespace cosim::emg

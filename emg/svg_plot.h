@@ -72,4 +72,7 @@ std::string SvgPanels(const std::vector<PlotPanel>& panels, int columns, const s
 // the widest). Used for the layout; the report's browser test measures the real widths.
 double EstimateTextWidth(const std::string& text, double font_size);
 
+// Text escaped for XML/HTML content and attribute values (< > & ").
+std::string XmlEscape(const std::string& s);
+
 }  // namespace cosim::emg

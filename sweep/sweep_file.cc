@@ -158,20 +158,7 @@ std::vector<std::vector<std::string>> ReadCasesCsv(const std::string& path,
   std::vector<int> column_of;  // parameter -> CSV column
   size_t ncols = 0;
   std::vector<std::vector<std::string>> cases;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> f;
-    std::string cur;
-    for (char c : s) {
-      if (c == ',') {
-        f.push_back(Trim(cur));
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    f.push_back(Trim(cur));
-    return f;
-  };
+  auto split = [](const std::string& s) { return SplitCsvLine(s); };
   while (std::getline(in, line)) {
     ++ln;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -606,6 +593,21 @@ std::string CaseInput(const SweepSpec& spec, int index) {
   tinyxml2::XMLPrinter pr;
   doc.Print(&pr);
   return pr.CStr();
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      f.push_back(Trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  f.push_back(Trim(cur));
+  return f;
 }
 
 }  // namespace cosim::sweep

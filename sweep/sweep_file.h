@@ -79,4 +79,7 @@ std::string SetXmlValue(const std::string& xml, const std::string& source, const
 // "case_0007".
 std::string CaseName(int index);
 
+// One CSV line split at commas, each field trimmed of blanks (no quoting).
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
 }  // namespace cosim::sweep

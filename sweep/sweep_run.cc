@@ -44,20 +44,7 @@ std::string Trim(const std::string& s) {
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
 }
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> f;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      f.push_back(Trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  f.push_back(Trim(cur));
-  return f;
-}
+std::vector<std::string> SplitCsv(const std::string& line) { return SplitCsvLine(line); }
 
 std::string CaseDir(const std::string& out, int index) { return (fs::path(out) / CaseName(index)).string(); }
 
