@@ -99,10 +99,16 @@ if run_experiment examples/transverse/transverse_coarse.xml "$out/transverse" "$
 fi
 say ""
 say "== 5. The shoulder trials up to the FE model (skeleton, cycle, EMG; cosim trial run --dry-run)"
-say "   (the FE cycle on the shoulder model does not finish yet: coupling/TRIAL_FORMAT.md, Status)"
+say "   (the FE cycle with contact does not run yet, and without it takes about an hour here: coupling/TRIAL_FORMAT.md, Status)"
 for trial in box_lift propulsion; do
   if "$cosim" trial run examples/$trial/$trial.xml --out "$out/$trial" --dry-run --quiet > "$out/$trial.log" 2>&1; then
     grep -E "cycle|scale '|IK " "$out/$trial/summary.txt" | sed 's/^/   /' | tee -a "$summary"
+    # The run's HTML page (EMG, activation, joint angles; no FE outputs in a dry run).
+    if "$cosim" trial report "$out/$trial" --no-snapshots >> "$out/$trial.log" 2>&1; then
+      say "   report: $out/$trial/report/report.html"
+    else
+      say "   $trial: report FAILED (see $out/$trial.log)"; exit 1
+    fi
   else
     say "   $trial: FAILED (see $out/$trial.log)"; exit 1
   fi
