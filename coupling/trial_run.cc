@@ -292,6 +292,14 @@ emg::CycleDetection WheelCycles(const WheelSpec& w) {
 
 // ---------------------------------------------------------------- outputs
 
+// Throws std::runtime_error naming the file if it cannot be written whole.
+void WriteTextFile(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::trunc);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error(path + ": write failed (disk full?)");
+}
+
 struct Writers {
   std::ofstream muscles, fibres, lines, bones;
   void Open(const std::string& dir, bool append) {
@@ -513,7 +521,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     s << spec.name << ": dry run (skeleton, cycle and EMG only; no FE steps)\n" << cyc.how << "\n";
     for (const std::string& n : sk.notes) s << "skeleton: " << n << "\n";
     log << s.str();
-    std::ofstream(opt.out_dir + "/summary.txt") << s.str();
+    WriteTextFile(opt.out_dir + "/summary.txt", s.str());
     res.completed = true;
     res.wall_s = Now() - wall0;
     return res;
@@ -867,7 +875,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     << " dofs; solver " << fem::Name(so.newton.method) << " + " << fem::Name(so.newton.predictor) << " predictor, "
     << fe.solver().linear().Name() << "\n";
   log << s.str();
-  std::ofstream(opt.out_dir + "/summary.txt") << s.str();
+  WriteTextFile(opt.out_dir + "/summary.txt", s.str());
   return res;
 }
 

@@ -66,6 +66,21 @@ TEST(RunCliTest, UniaxialExampleGivesTheClosedFormReaction) {
   EXPECT_EQ(Slurp(out + "/stdout.txt").find("nan"), std::string::npos);
 }
 
+// A result file that cannot be written (here /dev/full: every write fails with
+// "no space left on device") stops the run with its name, instead of leaving a
+// table that ends early without a word.
+TEST(RunCliTest, AFullDiskStopsTheRunNamingTheFile) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch.path();
+  fs::create_symlink("/dev/full", out + "/reactions_xmax.csv");
+  const int rc = Shell(kExe + " run " + kSource + "/examples/uniaxial_block.xml --out " + out +
+                       " --threads 1 > " + out + "/stdout.txt 2> " + out + "/stderr.txt");
+  EXPECT_NE(rc, 0);
+  const std::string err = Slurp(out + "/stderr.txt");
+  EXPECT_NE(err.find("reactions_xmax.csv: write failed"), std::string::npos) << err;
+}
+
 TEST(RunCliTest, BadFileExitsNonZeroNamingTheLine) {
   const cosim::test::ScratchDir scratch;
   const std::string out = scratch.path();

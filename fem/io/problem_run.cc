@@ -122,6 +122,7 @@ FeSession::FeSession(const Problem& problem, const RunOptions& options, const So
   if (contact_) {
     const std::string path = (fs::path(options.out_dir) / "contact.csv").string();
     contact_csv_ = std::make_unique<std::ofstream>(path, std::ios::trunc);
+    contact_csv_path_ = path;
     if (!*contact_csv_) throw std::runtime_error(path + ": cannot create the contact file");
     *contact_csv_ << "# per contact pair and converged step: force on the slave body [N], sum of "
                      "nodal normal forces [N], max penetration [mm], contact area [mm^2], "
@@ -145,8 +146,10 @@ FeSession::FeSession(const Problem& problem, const RunOptions& options, const So
          << ", " << Fmt(r.point(1)) << ", " << Fmt(r.point(2)) << ") mm [N mm]\n"
          << "time,Fx,Fy,Fz,Mx,My,Mz\n";
     out->flush();
+    if (!*out) throw std::runtime_error(path + ": write failed (disk full?)");
     summary_.files.push_back(path);
     reaction_csv_.push_back(std::move(out));
+    reaction_csv_path_.push_back(path);
   }
   if (!problem.log_records.empty()) {
     logfile_ = std::make_unique<LogfileWriter>(problem.log_records, options.out_dir, problem.logfile,
@@ -187,6 +190,9 @@ void FeSession::Write(const State& s, int step, bool fields, const std::vector<T
                       << Fmt(r.force(2)) << "," << Fmt(r.moment(0)) << "," << Fmt(r.moment(1)) << ","
                       << Fmt(r.moment(2)) << "\n";
     reaction_csv_[i]->flush();
+    // A row that did not reach the disk (disk full, quota) stops the run rather than
+    // leaving a table that ends early without a word.
+    if (!*reaction_csv_[i]) throw std::runtime_error(reaction_csv_path_[i] + ": write failed at t = " + Fmt(s.time) + " (disk full?)");
   }
   if (contact_ && contact_csv_) {
     summary_.final_contact = contact_->PairReports();
@@ -196,6 +202,7 @@ void FeSession::Write(const State& s, int step, bool fields, const std::vector<T
                     << Fmt(c.max_penetration) << "," << Fmt(c.area) << "," << Fmt(c.energy) << ","
                     << c.active_points << "\n";
     contact_csv_->flush();
+    if (!*contact_csv_) throw std::runtime_error(contact_csv_path_ + ": write failed at t = " + Fmt(s.time) + " (disk full?)");
   }
   if (!fields) return;
   if (vtu_) {

@@ -81,8 +81,10 @@ class FeSession {
   Solver solver_;
   std::unique_ptr<Contact> contact_;
   std::unique_ptr<std::ofstream> contact_csv_;
+  std::string contact_csv_path_;
   std::unique_ptr<VtuSeriesWriter> vtu_;
   std::vector<std::unique_ptr<std::ofstream>> reaction_csv_;
+  std::vector<std::string> reaction_csv_path_;
   std::unique_ptr<LogfileWriter> logfile_;
   bool want_disp_ = false;
   RunSummary summary_;
