@@ -81,6 +81,65 @@ TEST(RunCliTest, AFullDiskStopsTheRunNamingTheFile) {
   EXPECT_NE(err.find("reactions_xmax.csv: write failed"), std::string::npos) << err;
 }
 
+// Determinism on a contact problem (the sphere indentation example): the same
+// input and thread count give byte-identical outputs (every file but
+// summary.txt, which holds wall times); 1 and 2 threads agree to the solver
+// tolerance (1e-6 of each column's largest value: the residual tolerance is
+// 1e-8 of the force level, and round-off differs between thread counts only in
+// the BLAS of the factorisation; the assembly is bitwise thread-independent,
+// AssemblerTest.AssemblyIsBitwiseIdenticalForAnyThreadCount).
+TEST(RunCliTest, ContactRunIsRepeatableBitwiseAndAgreesAcrossThreadCounts) {
+  const cosim::test::ScratchDir scratch;
+  const std::string base = scratch.path();
+  auto run = [&](const std::string& name, int threads) {
+    const std::string out = base + "/" + name;
+    const int rc = Shell(kExe + " run " + kSource + "/examples/contact/sphere_indentation.xml --out " + out +
+                         " --threads " + std::to_string(threads) + " > " + base + "/" + name + ".log 2>&1");
+    EXPECT_EQ(rc, 0) << Slurp(base + "/" + name + ".log");
+    return out;
+  };
+  const std::string a = run("a", 2), b = run("b", 2), c = run("c", 1);
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(a)) {
+    const std::string name = e.path().filename().string();
+    if (name == "summary.txt") continue;
+    ASSERT_TRUE(fs::exists(b + "/" + name)) << name;
+    EXPECT_TRUE(Slurp(a + "/" + name) == Slurp(b + "/" + name)) << name << " differs between two identical runs";
+    ++compared;
+  }
+  EXPECT_GE(compared, 7);  // the PVD, 5 VTU files, reactions and contact
+  for (const char* csv : {"reactions_zmin.csv", "contact.csv"}) {
+    std::ifstream fa(a + "/" + csv), fc(c + "/" + csv);
+    std::string la, lc;
+    std::vector<std::vector<double>> ra, rc;
+    auto numbers = [](const std::string& line) {
+      std::vector<double> v;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) {
+        try {
+          v.push_back(std::stod(cell));
+        } catch (const std::exception&) {
+          v.push_back(0.0);  // a name column
+        }
+      }
+      return v;
+    };
+    while (std::getline(fa, la) && std::getline(fc, lc)) {
+      if (la.empty() || la[0] == '#' || la.rfind("time", 0) == 0) continue;
+      ra.push_back(numbers(la));
+      rc.push_back(numbers(lc));
+    }
+    ASSERT_FALSE(ra.empty()) << csv;
+    for (size_t j = 0; j < ra[0].size(); ++j) {
+      double scale = 0;
+      for (const auto& r : ra) scale = std::max(scale, std::abs(r[j]));
+      for (size_t i = 0; i < ra.size(); ++i)
+        EXPECT_LE(std::abs(ra[i][j] - rc[i][j]), 1e-6 * scale + 1e-300) << csv << " row " << i << " column " << j;
+    }
+  }
+}
+
 TEST(RunCliTest, BadFileExitsNonZeroNamingTheLine) {
   const cosim::test::ScratchDir scratch;
   const std::string out = scratch.path();
