@@ -34,7 +34,7 @@ const Command kCommands[] = {
     {"experiment", "simple-muscle experiments: force-length, transverse, calibrate", cosim::cli::ExperimentCommand},
     {"material", "material checks: strong ellipticity along standard paths", cosim::cli::MaterialCommand},
     {"model", "build an FE model from segmented surfaces and a skeleton", cosim::cli::ModelCommand},
-    {"trial", "co-simulation of a trial: skeleton + EMG drive the FE muscles", cosim::cli::TrialCommand},
+    {"trial", "co-simulation of a trial (run: skeleton + EMG drive the FE muscles; report: its HTML page)", cosim::cli::TrialCommand},
     {"mocap", "motion and analog files: what a C3D/TRC/MOT/STO/CSV holds, and its quirks", cosim::cli::MocapCommand},
     {"sweep", "parameter sweeps: serial, under mpirun, or as a Slurm job array", cosim::cli::SweepCommand},
     {"version", "print the version", [](const cosim::cli::Args& args) {
