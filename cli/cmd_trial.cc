@@ -19,7 +19,7 @@ namespace cosim::cli {
 namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
-               "usage: cosim trial run FILE --out DIR [--passive] [--isometric A] [--max-steps N]\n"
+               "usage: cosim trial run FILE --out DIR [--passive] [--isometric A [--at-reference]] [--max-steps N]\n"
                "                          [--threads N] [--quiet] [--verbose] [--dry-run]\n"
                "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
                "  --out DIR      output folder: <name>.pvd/.vtu (fields and bones), muscles.csv,\n"
@@ -28,6 +28,8 @@ void Usage(std::FILE* to) {
                "  --passive      activation held at 0 (the passive twin of the run)\n"
                "  --isometric A  at the cycle's first pose, every muscle ramped to activation A\n"
                "                 in [0, 1] and held (the study's activation sweep)\n"
+               "  --at-reference with --isometric: at the model's reference pose q_ref instead\n"
+               "                 (no positioning motion)\n"
                "  --max-steps N  stop after N steps of the cycle\n"
                "  --no-contact   without the problem's contact pairs (muscles may pass through\n"
                "                 the bones; the bones still move and are written)\n"
@@ -129,6 +131,8 @@ int TrialCommand(const Args& args) {
         const double v = ParseFiniteNumber(a, value());
         if (v < 0 || v > 1) throw std::invalid_argument("--isometric: activation must be in [0, 1]");
         o.isometric_activation = v;
+      } else if (a == "--at-reference") {
+        o.at_reference = true;
       } else if (a == "--max-steps") {
         o.max_steps = static_cast<int>(ParseFiniteNumber(a, value()));
       } else if (a == "--threads") {

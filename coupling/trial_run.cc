@@ -656,7 +656,9 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
         " deg from q_ref" + gh);
   }
   const bool isometric = opt.isometric_activation.has_value();
+  const bool hold_reference = isometric && opt.at_reference;
   FunctionPoses poses(static_cast<int>(bones.size()), [&](double t) {
+    if (hold_reference) return motion_of(sk.q_ref);
     if (isometric || t < t_cycle) {
       const double s = std::clamp((t - t_pos) / spec.cycle.positioning, 0.0, 1.0);
       return motion_of(sk.q_ref + s * (q_first - sk.q_ref));
@@ -786,7 +788,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   const int n_cyc = std::max(1, static_cast<int>(std::ceil((t_end - t_cycle) / spec.dt - 1e-9)));
   for (int k = 1; k <= n_cyc; ++k) times.push_back(t_cycle + (t_end - t_cycle) * k / n_cyc);
   res.simulated_s = t_end - t_cycle;
-  say(std::string(isometric ? "isometric activation " + Fmt(*opt.isometric_activation, 3) + " at the cycle's first pose"
+  say(std::string(isometric ? "isometric activation " + Fmt(*opt.isometric_activation, 3) +
+                                  (hold_reference ? " at the reference pose q_ref" : " at the cycle's first pose")
                             : (opt.passive ? "passive run (activation 0)" : "active run")) +
       ": " + std::to_string(n_pos) + " positioning steps, then " + std::to_string(n_cyc) + " steps of " +
       Fmt((t_end - t_cycle) / n_cyc, 4) + " s (" + Fmt(t_cycle, 5) + "-" + Fmt(t_end, 5) + " s)");

@@ -49,6 +49,9 @@ struct TrialRunOptions {
   // Isometric activation at a fixed pose instead of the cycle: the bones at
   // the cycle's first pose, every muscle's activation ramped to this value.
   std::optional<double> isometric_activation;
+  // With isometric_activation: hold the model's reference pose q_ref instead of moving to the
+  // cycle's first pose (no positioning motion: the study's activation sweep at a fixed pose).
+  bool at_reference = false;
   int threads = 0;
   bool quiet = false;
   bool verbose = false;          // every FE attempt's residual history

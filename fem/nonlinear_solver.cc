@@ -270,7 +270,7 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       converged = true;
       if (tol.residual_tol > 0) converged &= rnorm <= tol.residual_tol * fscale;
       if (tol.displacement_tol > 0)
-        converged &= eta_du_norm <= tol.displacement_tol * std::max(u.norm(), 1e-300);
+        converged &= eta_du_norm <= tol.displacement_tol * std::max(u.norm(), op_->length_floor());
       if (tol.energy_tol > 0) converged &= energy_last <= tol.energy_tol * energy0;
     }
     if (converged) {

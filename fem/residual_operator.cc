@@ -55,6 +55,7 @@ ResidualOperator::ResidualOperator(const Model& model, const Communicator* comm)
   for (const Material& m : model.materials) mu_max = std::max(mu_max, InitialShearModulus(m));
   const double L = mesh.nodes.empty() ? 1.0 : (hi - lo).norm();
   force_floor_ = 1e-3 * std::max(mu_max, 1e-300) * L * L;
+  length_floor_ = 1e-6 * L;
   if (comm_->Size() > 1) {
     // Elements touching an owned node; the energy of each element is counted
     // by the owner of its smallest node.

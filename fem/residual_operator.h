@@ -66,6 +66,9 @@ class ResidualOperator {
   // Absolute force scale for residual checks when forces vanish (rigid
   // motions): 1e-3 * (largest shear modulus) * (bounding-box diagonal)^2 [N].
   double force_floor() const { return force_floor_; }
+  // Displacement scale for the relative update test when nothing has moved
+  // (u = 0, e.g. a step that only holds a pose): 1e-6 * (bounding-box diagonal) [mm].
+  double length_floor() const { return length_floor_; }
 
   // The step's inputs at time t. Throws std::invalid_argument if `inputs`
   // has a non-empty vector of the wrong size, or a non-finite pose.
@@ -101,6 +104,7 @@ class ResidualOperator {
   std::vector<char> constrained_;
   bool symmetric_ = true;  // false if a material has an unsymmetric tangent
   double force_floor_ = 0.0;
+  double length_floor_ = 0.0;
   SparseMatrix M_;
   int mass_version_ = -1;
   int pattern_version_ = 0;

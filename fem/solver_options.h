@@ -46,7 +46,8 @@ enum class Predictor { kTangent, kExtrapolate };
 
 // Convergence of a step: every test with a positive tolerance must hold.
 //  residual:     |R_free| <= residual_tol * max(|f_int|, |f_ext|, force floor)
-//  displacement: |last update| <= displacement_tol * |u|
+//  displacement: |last update| <= displacement_tol * max(|u|, 1e-6 L), L the
+//                bounding-box diagonal (a step that holds a pose has u ~ 0)
 //  energy:       |du_k . R_k| <= energy_tol * |du_0 . R_0|   (FEBio's etol)
 // At least one of residual_tol and energy_tol must be positive.
 struct ConvergenceCriteria {

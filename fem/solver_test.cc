@@ -145,6 +145,24 @@ TEST(SolverTest, ViscousStabilizationIsFirstOrderAndRelaxesToEquilibrium) {
   EXPECT_LT(b.error_after_hold, 1e-8);
 }
 
+// A step that holds a pose prescribes round-off (1e-14 mm, as X p - p of an
+// identity pose gives): with the relative displacement test on it must still
+// converge (|u| ~ 0 made |update| <= tol |u| unreachable; the trial runner's
+// isometric run at q_ref failed every step that way).
+TEST(SolverTest, RoundOffPrescribedMotionConvergesWithTheDisplacementTest) {
+  Model model = MakeModel(UpgradeToTet10(MakeBox(2, 2, 2, 1.0, 1.0, 1.0)), NeoHookeanMaterial(1.0, 1e3));
+  model.fixed = {{"xmin", {true, true, true}}};
+  model.prescribed = {{"xmax", 0, 1e-14, 0, {}}};
+  SolverOptions options;
+  options.newton.tol.residual_tol = 1e-5;
+  options.newton.tol.displacement_tol = 1e-5;
+  Solver solver(model, options);
+  State state = State::Zero(model);
+  const StepReport r = solver.Step(&state, 1.0);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LT(state.u.norm(), 1e-12);
+}
+
 // An end attached to a rigid body rotating by 90 degrees: with the other end
 // free the whole block must follow the rigid motion exactly (no stress).
 TEST(SolverTest, AttachedEndRotated90DegreesIsExactRigidMotion) {

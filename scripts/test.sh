@@ -14,7 +14,9 @@ stamp=$(mktemp)
 trap 'rm -f "$stamp"' EXIT
 # The Python tests (python/tests, pytest with /usr/bin/python3) are the ctest test python.pytest:
 # it must exist, so that a build without the module cannot pass silently.
-ctest -N | grep -q "python.pytest" || { echo "test.sh: the Python module was not built (no python.pytest test)" >&2; exit 1; }
+# (grep reads the whole list: with -q it would stop at the match, ctest would get SIGPIPE and
+# pipefail would report a missing test that is there.)
+ctest -N | grep "python.pytest" > /dev/null || { echo "test.sh: the Python module was not built (no python.pytest test)" >&2; exit 1; }
 ctest --output-on-failure -j "${COSIM_JOBS:-$(nproc)}" "$@"
 left=$(find . -newer "$stamp" -type f -not -path './Testing/*' | head -20)
 if [ -n "$left" ]; then
