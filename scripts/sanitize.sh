@@ -35,13 +35,13 @@ status=0
 for t in "${targets[@]}"; do
   filter="*"
   [ "$t" = experiments_tests ] && filter="ExperimentFile*:ExperimentCsv*"
-  # fem_tests without its dozen whole-solve tests that take over 1 s in Release (together
+  # fem_tests without its whole-solve tests that take over 1 s in Release (together
   # 80 of its 95 s; under ASan + UBSan at -O1 the full binary ran over 17 min).
   [ "$t" = fem_tests ] && filter="-Contact.HertzSphereIndentation:CooksMembraneTest.*:*AttachedEnd*:\
 FiberFieldTest.CurvedTubeConvergesToTheExactDirection:SolverTest.TorsionReactionsAreInEquilibrium:\
 Convergence.EnergyCriterionAloneGivesTheAnswer:Contact.NonMatchingPatchTestTransmitsUniformPressure:\
 Contact.TangentMatchesFiniteDifferencesDeformableTwoPass:Contact.StripDraggedAroundRigidCylinderSlides:\
-*DynamicStepLoad*"
+*DynamicStepLoad*:SolverTest.ViscousStabilizationIsFirstOrderAndRelaxesToEquilibrium"
   t0=$(date +%s)
   if (cd build-asan && "./$t" --gtest_filter="$filter" --gtest_brief=1 > "$t.asan.log" 2>&1); then
     echo "sanitize: $t passed ($(( $(date +%s) - t0 )) s)"
