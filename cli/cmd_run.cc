@@ -23,6 +23,7 @@ namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
                "usage: cosim run <problem.xml | file.feb> --out DIR [--threads N] [--quiet|--verbose] [solver flags]\n"
+               "                 [--checkpoint N] [--resume DIR]\n"
                "  problem.xml  cosim problem file (fem/io/PROBLEM_FORMAT.md)\n"
                "  file.feb     FEBio 4.0 input, supported subset (same document)\n"
                "  --out DIR    output folder (created): <name>.pvd + .vtu fields,\n"
@@ -30,6 +31,11 @@ void Usage(std::FILE* to) {
                "  --threads N  OpenMP threads for assembly (default: all)\n"
                "  --quiet      no per-step progress lines\n"
                "  --verbose    also each step's residual history\n"
+               "  --checkpoint N  a checkpoint (DIR/checkpoint.bin) every N converged steps\n"
+               "               (default 10; 0: none; single-process runs)\n"
+               "  --resume DIR continue the run in DIR (its --out) from its checkpoint, with the\n"
+               "               same input and flags: outputs are cut back to the checkpoint and the\n"
+               "               run goes on as if never stopped (bitwise, for the same threads)\n"
                "%s",
                SolverFlagsHelp());
 }
@@ -40,7 +46,7 @@ int RunRun(const Args& args) {
     Usage(stdout);
     return 0;
   }
-  std::string input, out;
+  std::string input, out, resume;
   fem::io::RunOptions opt;
   Args solver_flags;  // (flag, value) pairs, applied over the file's options
   for (size_t i = 0; i < args.size(); ++i) {
@@ -65,6 +71,17 @@ int RunRun(const Args& args) {
         return 2;
       }
       opt.threads = static_cast<int>(n);
+    } else if (a == "--checkpoint" && i + 1 < args.size()) {
+      char* end = nullptr;
+      const long n = std::strtol(args[++i].c_str(), &end, 10);
+      if (*end || args[i].empty() || n < 0 || n > 1000000000) {
+        std::fprintf(stderr, "cosim run: --checkpoint needs a whole number of steps >= 0, got '%s'\n",
+                     args[i].c_str());
+        return 2;
+      }
+      opt.checkpoint_every = static_cast<int>(n);
+    } else if (a == "--resume" && i + 1 < args.size()) {
+      resume = args[++i];
     } else if (a == "--quiet") {
       opt.quiet = true;
     } else if (a == "--verbose") {
@@ -77,11 +94,22 @@ int RunRun(const Args& args) {
       return 2;
     }
   }
+  if (!resume.empty()) {
+    if (!out.empty() && out != resume) {
+      std::fprintf(stderr, "cosim run: --resume %s and --out %s name different folders\n", resume.c_str(),
+                   out.c_str());
+      return 2;
+    }
+    out = resume;
+    opt.resume = true;
+  }
   if (input.empty() || out.empty()) {
     Usage(stderr);
     return 2;
   }
   opt.out_dir = out;
+  // The command-line solver flags change the answer: a resumed run must have the same.
+  for (const std::string& f : solver_flags) opt.settings += f + " ";
   fem::io::Problem problem;
   try {
     problem = fem::io::ReadProblem(input);

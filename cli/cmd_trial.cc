@@ -5,6 +5,7 @@
 // `cosim trial report DIR [...]`: the HTML report of a trial output folder
 // (coupling/TRIAL_FORMAT.md, "Report"); exit 0 when written (also for a failed
 // run), 1 on missing or bad input, 2 on a usage error.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -21,6 +22,7 @@ void Usage(std::FILE* to) {
   std::fprintf(to,
                "usage: cosim trial run FILE --out DIR [--passive] [--isometric A [--at-reference]] [--max-steps N]\n"
                "                          [--threads N] [--quiet] [--verbose] [--dry-run]\n"
+               "                          [--checkpoint N] [--resume DIR]\n"
                "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
                "  --out DIR      output folder: <name>.pvd/.vtu (fields and bones), muscles.csv,\n"
                "                 fiber_stretch.csv, lines_of_action.csv, bone_motions.csv,\n"
@@ -38,6 +40,12 @@ void Usage(std::FILE* to) {
                "  --verbose      every FE attempt: iterations and residual history\n"
                "  --dry-run      the skeleton (scaling, IK: ik.mot), the cycle and the EMG\n"
                "                 (excitation.sto) only, no FE steps\n"
+               "  --checkpoint N a checkpoint (DIR/checkpoint.bin) every N steps, positioning\n"
+               "                 included (default: the file's <output checkpoint>, 10; 0: none)\n"
+               "  --resume DIR   continue the run in DIR (its --out) from its checkpoint, with\n"
+               "                 the same FILE and options: the outputs are cut back to the\n"
+               "                 checkpoint and the run goes on as if never stopped (bitwise,\n"
+               "                 for the same thread count)\n"
                "\n"
                "usage: cosim trial report DIR [--out FILE.html] [--compare DIR2] [--frames frames.txt]\n"
                "                          [--no-snapshots]\n"
@@ -111,7 +119,7 @@ int TrialCommand(const Args& args) {
     Usage(stderr);
     return 2;
   }
-  std::string file;
+  std::string file, resume_dir;
   coupling::TrialRunOptions o;
   try {
     for (size_t i = 1; i < args.size(); ++i) {
@@ -145,11 +153,24 @@ int TrialCommand(const Args& args) {
         o.dry_run = true;
       } else if (a == "--no-contact") {
         o.no_contact = true;
+      } else if (a == "--checkpoint") {
+        const double v = ParseFiniteNumber(a, value());
+        if (v < 0 || v != std::floor(v)) throw std::invalid_argument("--checkpoint: a whole number of steps >= 0");
+        o.checkpoint_every = static_cast<int>(v);
+      } else if (a == "--resume") {
+        resume_dir = value();
       } else if (!a.empty() && a[0] != '-' && file.empty()) {
         file = a;
       } else {
         throw std::invalid_argument("unexpected argument '" + a + "'");
       }
+    }
+    if (!resume_dir.empty()) {
+      if (!o.out_dir.empty() && o.out_dir != resume_dir)
+        throw std::invalid_argument("--resume " + resume_dir + " and --out " + o.out_dir + " name different folders");
+      if (o.dry_run) throw std::invalid_argument("--resume continues FE steps; --dry-run has none");
+      o.out_dir = resume_dir;
+      o.resume = true;
     }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "cosim trial: %s\n", e.what());

@@ -120,8 +120,25 @@ std::vector<double> SuppliedActivation::AdvanceTo(double t1) {
   return Current();
 }
 
-std::vector<double> SuppliedActivation::Snapshot() const { return {t_}; }
-void SuppliedActivation::Restore(const std::vector<double>& s) { t_ = s.at(0); }
+// The whole state (time, and the interval being interpolated), so that a
+// checkpoint restores a run between two Set calls, not only a retried step.
+std::vector<double> SuppliedActivation::Snapshot() const {
+  std::vector<double> s{t_, t_start_, t_end_};
+  s.insert(s.end(), start_.begin(), start_.end());
+  s.insert(s.end(), end_.begin(), end_.end());
+  return s;
+}
+void SuppliedActivation::Restore(const std::vector<double>& s) {
+  const size_t n = end_.size();
+  if (s.size() != 3 + 2 * n)
+    throw std::invalid_argument("supplied activations: a snapshot of " + std::to_string(s.size()) +
+                                " numbers does not fit " + std::to_string(n) + " muscles");
+  t_ = s[0];
+  t_start_ = s[1];
+  t_end_ = s[2];
+  start_.assign(s.begin() + 3, s.begin() + 3 + n);
+  end_.assign(s.begin() + 3 + n, s.end());
+}
 
 // ---- the loop ----
 

@@ -198,6 +198,10 @@ class CoSimulation {
   // Restarting from a checkpoint: the state, motions and activations there.
   void Reset(const fem::State& state, const std::vector<Eigen::Isometry3d>& motions,
              const std::vector<double>& activation);
+  // The sub-step the next Advance tries first (0: the whole step), carried
+  // over after cut-backs; part of a checkpoint.
+  double next_substep() const { return h_next_; }
+  void set_next_substep(double h) { h_next_ = h; }
 
  private:
   fem::Solver* solver_;

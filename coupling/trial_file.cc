@@ -251,9 +251,11 @@ class Parser {
   }
 
   void ParseOutput(const XMLElement* e, TrialOutputSpec* o) {
-    x_.CheckAttributes(e, {"every", "fields", "sections", "bundles"});
+    x_.CheckAttributes(e, {"every", "fields", "sections", "bundles", "checkpoint"});
     o->every = x_.Int(e, "every", o->every);
     if (o->every < 1) x_.Fail(e, "attribute 'every' must be >= 1");
+    o->checkpoint = x_.Int(e, "checkpoint", o->checkpoint);
+    if (o->checkpoint < 0) x_.Fail(e, "attribute 'checkpoint' must be >= 0 (0: no checkpoints)");
     if (x_.Has(e, "fields")) o->fields = SplitList(x_.Str(e, "fields"));
     o->sections = x_.Int(e, "sections", o->sections);
     o->bundles = x_.Int(e, "bundles", o->bundles);

@@ -93,6 +93,7 @@ struct TrialOutputSpec {
                                      "contact_pressure", "region"};
   int sections = 20;                     // cross-sections per line of action
   int bundles = 6;                       // fibre bundles (lines of action) per muscle
+  int checkpoint = 10;                   // a checkpoint every N steps (0: none; --resume continues from it)
 };
 
 struct TrialSpec {

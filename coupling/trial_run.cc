@@ -533,6 +533,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   ro.basename = spec.name;
   ro.threads = opt.threads;
   ro.quiet = true;
+  ro.resume = opt.resume;
   fem::SolverOptions so = spec.solver;
   fem::io::FeSession fe(problem, ro, &so);
   std::vector<BoneChannel> bones;
@@ -703,7 +704,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
 
   // 6. Outputs of a converged state.
   Writers w;
-  w.Open(opt.out_dir, false);
+  w.Open(opt.out_dir, opt.resume);
   int gh_bone = -1;
   for (size_t b = 0; b < spec.bones.size(); ++b)
     if (spec.bones[b].name == spec.gh_bone) gh_bone = static_cast<int>(b);
@@ -793,9 +794,133 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
                             : (opt.passive ? "passive run (activation 0)" : "active run")) +
       ": " + std::to_string(n_pos) + " positioning steps, then " + std::to_string(n_cyc) + " steps of " +
       Fmt((t_end - t_cycle) / n_cyc, 4) + " s (" + Fmt(t_cycle, 5) + "-" + Fmt(t_end, 5) + " s)");
-  const double run0 = Now();
+  // Checkpoints: everything the loop carries from one step to the next (FE state,
+  // bone motions, activations and their dynamics, the carried sub-step, contact
+  // multipliers, the sparsity pattern, counters) and the sizes of the outputs.
+  const std::string ckpt_path = opt.out_dir + "/checkpoint.bin";
+  const int ckpt_every = opt.checkpoint_every >= 0 ? opt.checkpoint_every : spec.output.checkpoint;
+  std::ostringstream optstr;
+  optstr << "passive=" << opt.passive << " isometric="
+         << (opt.isometric_activation ? Fmt(*opt.isometric_activation, 17) : std::string("none"))
+         << " at_reference=" << opt.at_reference << " no_contact=" << opt.no_contact;
+  const std::string fingerprint = fem::io::FingerprintFiles({spec.source, spec.problem});
+  const std::vector<std::string> trial_outputs = {"muscles.csv", "fiber_stretch.csv", "lines_of_action.csv",
+                                                  "bone_motions.csv"};
   int step = 0;
-  for (size_t i = 0; i < times.size(); ++i) {
+  size_t i_start = 0;
+  double wall_before = 0;  // a resumed run: the wall time before its checkpoint
+  auto save_checkpoint = [&](size_t next) {
+    const double tc = Now();
+    fem::io::Checkpoint c;
+    c.SetString("kind", "cosim trial");
+    c.SetString("fingerprint", fingerprint);
+    c.SetString("options", optstr.str());
+    c.SetInt("threads", omp_get_max_threads());
+    c.SetInt("next_index", static_cast<std::int64_t>(next));
+    c.SetInt("steps_total", static_cast<std::int64_t>(times.size()));
+    c.SetInt("step", step);
+    c.SetInt("last_folded", last_folded);
+    c.SetInts("counters", {res.steps, res.failed_attempts, res.iterations, res.factorizations, res.max_vertex_folded});
+    c.SetDoubles("sums", {res.stabilization_energy, res.max_strain_energy, res.poses_s, res.activation_s,
+                          res.assemble_s, res.factor_s, res.solve_s, res.fe_s, res.output_s,
+                          wall_before + Now() - wall0});
+    fem::io::SaveState(loop.state(), "state", &c);
+    std::vector<double> mot;
+    for (const Eigen::Isometry3d& m : loop.motions()) {
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) mot.push_back(m.linear()(r, k));
+      for (int k = 0; k < 3; ++k) mot.push_back(m.translation()(k));
+    }
+    c.SetDoubles("motions", mot);
+    c.SetDoubles("activation", loop.activation());
+    c.SetDouble("next_substep", loop.next_substep());
+    if (act_src) c.SetDoubles("activation_dynamics", act_src->Snapshot());
+    if (fe.contact()) c.SetDoubles("contact", fe.contact()->SaveCommitted());
+    std::vector<std::int64_t> pairs;
+    for (const auto& [a, b] : fe.solver().PatternPairs()) pairs.insert(pairs.end(), {a, b});
+    c.SetInts("pattern", pairs);
+    fe.SaveOutputs(&c);
+    fem::io::SaveFileSizes("trial_outputs", opt.out_dir, trial_outputs, &c);
+    c.WriteAtomic(ckpt_path);
+    // The uninterrupted run starts the next step from a new factorisation, as a resumed one must.
+    fe.solver().ForgetFactorization();
+    res.output_s += Now() - tc;
+  };
+  if (opt.resume) {
+    const fem::io::Checkpoint c = fem::io::Checkpoint::Read(ckpt_path);
+    auto refuse = [&](const std::string& why) {
+      throw std::runtime_error(ckpt_path + ": cannot resume: " + why);
+    };
+    if (c.String("kind") != "cosim trial") refuse("it is a checkpoint of a '" + c.String("kind") + "' run");
+    if (c.String("fingerprint") != fingerprint)
+      refuse("the trial file or the FE model changed since the checkpoint was written (" + spec.source + ", " +
+             spec.problem + ")");
+    if (c.String("options") != optstr.str())
+      refuse("the run was started with options '" + c.String("options") + "', this one has '" + optstr.str() +
+             "' (give the same --passive / --isometric / --at-reference / --no-contact)");
+    if (c.Int("steps_total") != static_cast<std::int64_t>(times.size()))
+      refuse("the checkpoint has " + std::to_string(c.Int("steps_total")) + " steps in all, this run " +
+             std::to_string(times.size()));
+    if (c.Int("threads") != omp_get_max_threads())
+      say("resume: the checkpoint was written with " + std::to_string(c.Int("threads")) + " threads, this run has " +
+          std::to_string(omp_get_max_threads()) + ": results agree to the solver tolerance, not bitwise");
+    fe.RestoreOutputs(c);
+    fem::io::TruncateToCheckpoint(c, "trial_outputs", opt.out_dir);
+    const std::vector<std::int64_t>& pairs = c.Ints("pattern");
+    if (pairs.size() % 2) refuse("the sparsity pattern record is malformed");
+    std::vector<std::pair<int, int>> pp;
+    for (size_t k = 0; k < pairs.size(); k += 2) {
+      if (pairs[k] < 0 || pairs[k + 1] < 0 || pairs[k] >= mesh.NumNodes() || pairs[k + 1] >= mesh.NumNodes())
+        refuse("the sparsity pattern names a node outside the mesh");
+      pp.emplace_back(static_cast<int>(pairs[k]), static_cast<int>(pairs[k + 1]));
+    }
+    fe.solver().RestorePattern(pp);
+    if (fe.contact()) fe.contact()->LoadCommitted(c.Doubles("contact"));
+    const fem::State st = fem::io::LoadState(c, "state", model);
+    const std::vector<double>& mot = c.Doubles("motions");
+    if (mot.size() != 12 * bones.size()) refuse("it holds the motions of " + std::to_string(mot.size() / 12) + " bones");
+    std::vector<Eigen::Isometry3d> motions(bones.size(), Eigen::Isometry3d::Identity());
+    for (size_t b = 0; b < bones.size(); ++b) {
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) motions[b].linear()(r, k) = mot[12 * b + 3 * r + k];
+      for (int k = 0; k < 3; ++k) motions[b].translation()(k) = mot[12 * b + 9 + k];
+    }
+    const std::vector<double>& act = c.Doubles("activation");
+    if (act.size() != muscles.size()) refuse("it holds the activations of " + std::to_string(act.size()) + " muscles");
+    loop.Reset(st, motions, act);
+    loop.set_next_substep(c.Double("next_substep"));
+    if (act_src) act_src->Restore(c.Doubles("activation_dynamics"));
+    const std::vector<std::int64_t>& k = c.Ints("counters");
+    const std::vector<double>& sums = c.Doubles("sums");
+    if (k.size() != 5 || sums.size() != 10) refuse("its counters are malformed");
+    res.steps = static_cast<int>(k[0]);
+    res.failed_attempts = static_cast<int>(k[1]);
+    res.iterations = static_cast<int>(k[2]);
+    res.factorizations = static_cast<int>(k[3]);
+    res.max_vertex_folded = static_cast<int>(k[4]);
+    res.stabilization_energy = sums[0];
+    res.max_strain_energy = sums[1];
+    res.poses_s = sums[2];
+    res.activation_s = sums[3];
+    res.assemble_s = sums[4];
+    res.factor_s = sums[5];
+    res.solve_s = sums[6];
+    res.fe_s = sums[7];
+    res.output_s = sums[8];
+    // The run's wall time: up to the checkpoint, then this process's steps (its own
+    // skeleton and EMG stages, and the steps lost after the checkpoint, not counted).
+    wall_before = sums[9] - (Now() - wall0);
+    step = static_cast<int>(c.Int("step"));
+    last_folded = static_cast<int>(c.Int("last_folded"));
+    const std::int64_t next = c.Int("next_index");
+    if (next < 0 || next > static_cast<std::int64_t>(times.size())) refuse("its step index is out of range");
+    i_start = static_cast<size_t>(next);
+    say("resumed from " + ckpt_path + " at t = " + Fmt(loop.state().time, 6) + " s (step " + std::to_string(i_start) +
+        " of " + std::to_string(times.size()) + ", positioning included)");
+  }
+  const double run0 = Now();
+  const double done0 = i_start > 0 ? std::max(0.0, (times[i_start - 1] - t_cycle) / (t_end - t_cycle)) : 0.0;
+  for (size_t i = i_start; i < times.size(); ++i) {
     const double t = times[i];
     if (supplied) {
       const double a = *opt.isometric_activation;
@@ -828,17 +953,24 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
       say("ellipticity " + res.ellipticity);
       break;
     }
+    const bool checkpoint_now = ckpt_every > 0 && (i + 1) % static_cast<size_t>(ckpt_every) == 0 && i + 1 < times.size();
     const bool in_cycle = t > t_cycle - 1e-12;
-    if (!in_cycle) continue;
+    if (!in_cycle) {
+      if (checkpoint_now) save_checkpoint(i + 1);
+      continue;
+    }
     const bool at_start = std::abs(t - t_cycle) < 1e-12;
     if (at_start) {
       write(loop.state(), 0, true);
+      if (checkpoint_now) save_checkpoint(i + 1);
       continue;
     }
     ++step;
     const bool last = i + 1 == times.size();
     write(loop.state(), step, last || step % spec.output.every == 0);
     res.steps = step;
+    if (checkpoint_now) save_checkpoint(i + 1);
+    fem::io::KillPoint("step");
     if (!opt.quiet) {
       const double done = (t - t_cycle) / (t_end - t_cycle), wall = Now() - run0;
       char line[320];
@@ -846,7 +978,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
                     "step %d/%d  t = %.4f s (%.0f %%)  substeps %d, iterations %d, factorisations %d%s  elapsed %s  ETA %s\n",
                     step, n_cyc, t, 100 * done, r.substeps, r.iterations, r.factorizations,
                     last_folded ? (", " + std::to_string(last_folded) + " elements folded at a vertex").c_str() : "",
-                    fem::FormatDuration(wall).c_str(), fem::FormatDuration(wall * (1 - done) / std::max(done, 1e-9)).c_str());
+                    fem::FormatDuration(wall).c_str(),
+                    fem::FormatDuration(wall * (1 - done) / std::max(done - done0, 1e-9)).c_str());
       log << line;
       log.flush();
     }
@@ -854,7 +987,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   }
   res.completed = res.reason.empty() && (opt.max_steps < 0 || step == n_cyc);
   res.simulated_s = std::max(0.0, loop.state().time - t_cycle);  // what was computed, not what was planned
-  res.wall_s = Now() - wall0;
+  res.wall_s = wall_before + Now() - wall0;
   // Summary.
   std::ostringstream s;
   s << spec.name << ": " << (res.completed ? "completed" : (res.reason.empty() ? "stopped" : "FAILED " + res.reason))

@@ -58,6 +58,12 @@ struct TrialRunOptions {
   bool dry_run = false;          // skeleton, cycle and EMG only (ik.mot, excitation.sto), no FE
   int max_steps = -1;            // stop after this many cycle steps (tests; -1 = all)
   bool no_contact = false;       // drop the problem's contact pairs (the bones still move)
+  // Continue the run in out_dir from its checkpoint (out_dir/checkpoint.bin):
+  // the same trial file and options (checked), the outputs cut back to the
+  // checkpoint, then the remaining steps; the result is bitwise the
+  // uninterrupted run's for the same thread count.
+  bool resume = false;
+  int checkpoint_every = -1;     // steps between checkpoints; -1: the trial file's <output checkpoint>
 };
 
 struct TrialRunResult {

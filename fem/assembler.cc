@@ -138,6 +138,14 @@ bool Assembler::ExtendPattern(const std::vector<std::pair<int, int>>& pairs) {
   return grew;
 }
 
+std::vector<std::pair<int, int>> Assembler::PatternPairs() const {
+  std::vector<std::pair<int, int>> pairs;
+  for (size_t c = 0; c < nbr_.size(); ++c)
+    for (int r : nbr_[c])
+      if (r > static_cast<int>(c)) pairs.emplace_back(static_cast<int>(c), r);
+  return pairs;
+}
+
 void Assembler::AddBlock(SparseMatrix* K, int a, int b, const Eigen::Matrix3d& block) const {
   const auto& nb = nbr_[b];
   const auto it = std::lower_bound(nb.begin(), nb.end(), a);

@@ -57,6 +57,9 @@ class Assembler {
   // if the pattern grew (matrices obtained from Pattern() must be re-made).
   bool ExtendPattern(const std::vector<std::pair<int, int>>& pairs);
 
+  // Every node pair (a, b), a < b, of the pattern (elements and extensions):
+  // ExtendPattern with it rebuilds the same pattern (checkpoints).
+  std::vector<std::pair<int, int>> PatternPairs() const;
   // K(3a+i, 3b+j) += block(i, j) for a pair in the pattern (throws otherwise).
   void AddBlock(SparseMatrix* K, int a, int b, const Eigen::Matrix3d& block) const;
 

@@ -914,6 +914,68 @@ void Contact::Rollback() {
     for (Pass& p : pair.passes) p.lambda = p.lambda_committed;
 }
 
+// Per pair: the committed report (8 numbers), then per pass: the number of
+// points n, n multipliers, n (gap, pressure, near) triples.
+std::vector<double> Contact::SaveCommitted() const {
+  std::vector<double> out;
+  for (const Impl::Pair& pair : impl_->pairs) {
+    const ContactPairReport& r = pair.committed;
+    out.insert(out.end(), {r.energy, r.max_penetration, r.area, r.force(0), r.force(1), r.force(2), r.normal_force,
+                           static_cast<double>(r.active_points)});
+    for (const Pass& p : pair.passes) {
+      out.push_back(static_cast<double>(p.lambda_committed.size()));
+      out.insert(out.end(), p.lambda_committed.begin(), p.lambda_committed.end());
+      for (size_t i = 0; i < p.lambda_committed.size(); ++i) {
+        const NodeState st = i < p.state_committed.size() ? p.state_committed[i] : NodeState{};
+        out.insert(out.end(), {st.g, st.p, st.near ? 1.0 : 0.0});
+      }
+    }
+  }
+  return out;
+}
+
+void Contact::LoadCommitted(const std::vector<double>& saved) {
+  size_t k = 0;
+  auto take = [&](size_t n) {
+    if (saved.size() - k < n)
+      throw std::invalid_argument("contact: the saved state has " + std::to_string(saved.size()) +
+                                  " numbers, fewer than this contact's pairs and points need");
+    const size_t at = k;
+    k += n;
+    return at;
+  };
+  for (Impl::Pair& pair : impl_->pairs) {
+    size_t at = take(8);
+    ContactPairReport& r = pair.committed;
+    r.energy = saved[at];
+    r.max_penetration = saved[at + 1];
+    r.area = saved[at + 2];
+    r.force = Eigen::Vector3d(saved[at + 3], saved[at + 4], saved[at + 5]);
+    r.normal_force = saved[at + 6];
+    r.active_points = static_cast<int>(saved[at + 7]);
+    pair.last = r;
+    for (Pass& p : pair.passes) {
+      at = take(1);
+      if (saved[at] != static_cast<double>(p.lambda.size()))
+        throw std::invalid_argument("contact pair '" + pair.committed.name + "': the saved state has " +
+                                    std::to_string(saved[at]) + " points in a pass, this contact " +
+                                    std::to_string(p.lambda.size()));
+      const size_t n = p.lambda.size();
+      at = take(4 * n);
+      for (size_t i = 0; i < n; ++i) p.lambda[i] = p.lambda_committed[i] = saved[at + i];
+      p.state.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        const double* x = &saved[at + n + 3 * i];
+        p.state[i] = NodeState{x[0], x[1], x[2] != 0};
+      }
+      p.state_committed = p.state;
+    }
+  }
+  if (k != saved.size())
+    throw std::invalid_argument("contact: the saved state has " + std::to_string(saved.size() - k) +
+                                " numbers more than this contact's pairs and points");
+}
+
 std::vector<ContactPairReport> Contact::PairReports() const {
   std::vector<ContactPairReport> out;
   for (const Impl::Pair& pair : impl_->pairs) out.push_back(pair.committed);

@@ -133,6 +133,8 @@ class Contact : public ForceContributor {
   bool Augment(const Eigen::VectorXd& u, double t) override;
   void Commit() override;
   void Rollback() override;
+  std::vector<double> SaveCommitted() const override;
+  void LoadCommitted(const std::vector<double>& saved) override;
   std::string Report() const override;
 
   std::vector<ContactPairReport> PairReports() const;

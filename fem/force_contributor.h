@@ -43,6 +43,11 @@ class ForceContributor {
   // rejected (restore).
   virtual void Commit() {}
   virtual void Rollback() {}
+  // The committed history (multipliers, active set, last report) as numbers,
+  // and setting it back: a run resumed from a checkpoint continues bitwise.
+  // LoadCommitted throws std::invalid_argument if the numbers do not fit.
+  virtual std::vector<double> SaveCommitted() const { return {}; }
+  virtual void LoadCommitted(const std::vector<double>& /*saved*/) {}
   // A one-line report of the last converged state (energy, penetration, ...).
   virtual std::string Report() const { return {}; }
 };

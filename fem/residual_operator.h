@@ -89,6 +89,10 @@ class ResidualOperator {
   // A zero matrix with the current pattern.
   const SparseMatrix& Pattern() const { return assembler_.Pattern(); }
   int PatternVersion() const { return pattern_version_; }
+  // Grows the pattern by node pairs (a checkpoint's Assembler::PatternPairs).
+  void ExtendPattern(const std::vector<std::pair<int, int>>& pairs) {
+    if (assembler_.ExtendPattern(pairs)) ++pattern_version_;
+  }
 
   // Contributors' lifecycle (see ForceContributor).
   bool Augment(const Eigen::VectorXd& u, double t);

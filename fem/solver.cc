@@ -115,8 +115,9 @@ bool Solver::InitialAcceleration(State* state, std::string* why) {
 }
 
 RunResult Solver::Run(State* state, const Observer& observer, std::ostream* progress,
-                      const InputsAt& inputs) {
-  if (options_.analysis == Analysis::kDynamic) {
+                      const InputsAt& inputs, const RunCheckpointing* checkpoints) {
+  // A resumed run has its velocity and acceleration from the checkpoint.
+  if (options_.analysis == Analysis::kDynamic && !(checkpoints && checkpoints->resume)) {
     std::string why;
     if (!InitialAcceleration(state, &why)) {
       RunResult res;
@@ -124,7 +125,7 @@ RunResult Solver::Run(State* state, const Observer& observer, std::ostream* prog
       return res;
     }
   }
-  return StepController(options_.step).Run(*this, state, inputs, observer, progress);
+  return StepController(options_.step).Run(*this, state, inputs, observer, progress, checkpoints);
 }
 
 Reaction Solver::ReactionOn(const std::string& node_set, const State& state,

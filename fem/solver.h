@@ -58,8 +58,9 @@ class Solver {
   using Observer = StepObserver;
   // inputs: the inputs of each step at its end time (default: none, the
   // model's own curves and motions).
+  // checkpoints: write checkpoints / resume from one (fem/step_controller.h).
   RunResult Run(State* state, const Observer& observer = {}, std::ostream* progress = nullptr,
-                const InputsAt& inputs = {});
+                const InputsAt& inputs = {}, const RunCheckpointing* checkpoints = nullptr);
 
   // Reaction (force the constraints exert on the body) on a node set at the
   // last converged state, moment about point p_W [mm] (current positions).
@@ -77,6 +78,14 @@ class Solver {
   const Model& model() const { return op_.model(); }
   const SolverOptions& options() const { return options_; }
   const ResidualOperator& residual_operator() const { return op_; }
+  // Checkpoints. A kept factorisation (quasi-Newton reuse across steps) is
+  // state a checkpoint does not hold: ForgetFactorization after writing one
+  // makes the next step start from a new factorisation, as a resumed run
+  // does. The sparsity pattern only grows (contact couplings): a resumed run
+  // puts it back with RestorePattern(PatternPairs() of the checkpointed run).
+  void ForgetFactorization() { nl_.Invalidate(); }
+  std::vector<std::pair<int, int>> PatternPairs() const { return op_.assembler().PatternPairs(); }
+  void RestorePattern(const std::vector<std::pair<int, int>>& pairs) { op_.ExtendPattern(pairs); }
   const LinearBackend& linear() const { return nl_.linear(); }
   // Internal force at the last converged state (3 per node) [N].
   const Eigen::VectorXd& internal_force() const { return f_int_; }

@@ -20,15 +20,23 @@ std::string FormatDuration(double s) {
 }
 
 RunResult StepController::Run(Solver& solver, State* state, const InputsAt& inputs,
-                              const StepObserver& observer, std::ostream* progress) const {
+                              const StepObserver& observer, std::ostream* progress,
+                              const RunCheckpointing* ck) const {
   const StepControl& ctl = control_;
   const auto wall0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
   RunResult res;
+  double dt = ctl.dt;
+  if (ck && ck->resume) {
+    res = ck->resume_totals;
+    res.completed = false;
+    res.reason.clear();
+    dt = ck->resume_dt;
+  }
+  const double wall_before = res.wall_seconds;
   std::vector<double> must = ctl.must_points;
   must.push_back(ctl.end_time);
   std::sort(must.begin(), must.end());
-  double dt = ctl.dt;
   const double t_start = state->time;
   const double eps = 1e-12 * std::max(1.0, ctl.end_time);
   while (state->time < ctl.end_time - eps) {
@@ -70,6 +78,10 @@ RunResult StepController::Run(Solver& solver, State* state, const InputsAt& inpu
       // a step is easy if it averaged at most easy_iterations per pass.
       if (rep.iterations <= ctl.easy_iterations * (1 + rep.augmentations) && dt_try >= dt * (1 - 1e-9))
         dt = std::min(dt * ctl.growth, ctl.dt_max);
+      if (ck && ck->every > 0 && ck->save && res.steps % ck->every == 0 && state->time < ctl.end_time - eps) {
+        res.wall_seconds = wall_before + elapsed();
+        ck->save(*state, res, dt);
+      }
     } else {
       ++res.failed_attempts;
       res.last_failure = rep;
@@ -83,14 +95,14 @@ RunResult StepController::Run(Solver& solver, State* state, const InputsAt& inpu
         res.reason = "time step fell below dt_min = " + std::to_string(ctl.dt_min) +
                      " at t = " + std::to_string(state->time) + "; last failure: " + rep.reason;
         res.final_time = state->time;
-        res.wall_seconds = elapsed();
+        res.wall_seconds = wall_before + elapsed();
         return res;
       }
     }
   }
   res.completed = true;
   res.final_time = state->time;
-  res.wall_seconds = elapsed();
+  res.wall_seconds = wall_before + elapsed();
   return res;
 }
 

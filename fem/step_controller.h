@@ -41,11 +41,24 @@ using InputsAt = std::function<StepInputs(double t)>;
 // Called after every converged step (results are written incrementally).
 using StepObserver = std::function<void(const State&, const StepReport&)>;
 
+// Checkpoints of a run: `save` is called after the observer of every
+// `every`-th converged step (not after the last) with the state, the totals so
+// far and the step size the controller tries next; it writes a checkpoint and
+// should call Solver::ForgetFactorization (a resumed run starts without one).
+// A resumed run gives the totals and step size saved there.
+struct RunCheckpointing {
+  int every = 0;  // 0: no checkpoints
+  std::function<void(const State&, const RunResult& totals, double dt_next)> save;
+  bool resume = false;
+  RunResult resume_totals;
+  double resume_dt = 0.0;
+};
+
 class StepController {
  public:
   explicit StepController(const StepControl& control) : control_(control) {}
   RunResult Run(Solver& solver, State* state, const InputsAt& inputs, const StepObserver& observer,
-                std::ostream* progress) const;
+                std::ostream* progress, const RunCheckpointing* checkpoints = nullptr) const;
 
  private:
   StepControl control_;

@@ -52,6 +52,7 @@ def small_c3d(path, frames=3):
 def main():
     if os.path.isdir(OUT):
         shutil.rmtree(OUT)
+    checkpoint_seeds()
     put("c3d", "F0_aisselle_05_3frames.c3d", small_c3d(src("mocap/testdata/F0_aisselle_05.c3d")))
     put("c3d", "walking2_3frames.c3d", small_c3d(src("mocap/testdata/walking2.c3d")))
     put("trc", "abdbonepin_head.trc", head_lines(src("mocap/testdata/abdbonepin_first200.trc"), 9))
@@ -142,6 +143,33 @@ OSIM4 = b"""<?xml version="1.0" encoding="UTF-8" ?>
 <location>0 0.2 0</location><fixed>false</fixed></Marker></objects></MarkerSet>
 </Model></OpenSimDocument>
 """
+
+
+def checkpoint_seed(records):
+    """A cosim checkpoint (fem/io/checkpoint.h): magic, version, records, CRC-32."""
+    import zlib
+    out = b"COSIM-CHECKPOINT" + struct.pack("<II", 1, len(records))
+    for name, kind, values in records:
+        n = name.encode()
+        if kind == 1:
+            data, count = struct.pack("<%dd" % len(values), *values), len(values)
+        elif kind == 2:
+            data, count = struct.pack("<%dq" % len(values), *values), len(values)
+        else:
+            data = values.encode()
+            count = len(data)
+        out += struct.pack("<I", len(n)) + n + struct.pack("<BQ", kind, count) + data
+    return out + struct.pack("<I", zlib.crc32(out) & 0xFFFFFFFF)
+
+
+def checkpoint_seeds():
+    u = [0.01 * i for i in range(12)]
+    put("checkpoint", "state.bin", checkpoint_seed([
+        ("kind", 3, "cosim run"), ("state.time", 1, [0.3]), ("state.dt_prev", 1, [0.05]),
+        ("state.u", 1, u), ("state.u_prev", 1, u[:6] + u[:6]), ("state.v", 1, []), ("state.a", 1, []),
+        ("state.region_activation", 1, [0.5]), ("pattern", 2, [0, 1, 0, 2, 1, 3]),
+        ("outputs.files", 3, "reactions_zmin.csv\ncontact.csv\n"), ("outputs.sizes", 2, [120, 64])]))
+    put("checkpoint", "empty.bin", checkpoint_seed([]))
 
 
 if __name__ == "__main__":

@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-all=(c3d trc sto emg_csv emg_xml gmsh vtu tetgen stl obj vtp problem feb experiment osim urdf model_config)
+all=(c3d trc sto emg_csv emg_xml gmsh vtu tetgen stl obj vtp problem feb checkpoint experiment osim urdf model_config)
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 
 build="${COSIM_FUZZ_BUILD:-build-fuzz}"   # build-asan in CI (scripts/sanitize.sh made it)

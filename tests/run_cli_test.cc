@@ -231,3 +231,103 @@ TEST(RunCliTest, FebExampleWritesFebioLogfiles) {
 }
 
 }  // namespace
+
+namespace resume {
+
+// The contact example cut into 20 steps, fields every 3rd: reactions, contact rows, VTU files
+// and the PVD all grow during the run.
+std::string TwentyStepContactProblem(const std::string& dir) {
+  std::string text = Slurp(kSource + "/examples/contact/sphere_indentation.xml");
+  const std::string step = "dt=\"0.25\" dt_min=\"1e-3\" dt_max=\"0.25\"";
+  const size_t at = text.find(step);
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, step.size(), "dt=\"0.05\" dt_min=\"1e-3\" dt_max=\"0.05\"");
+  const size_t every = text.find("every=\"1\"");
+  EXPECT_NE(every, std::string::npos);
+  text.replace(every, 9, "every=\"3\"");
+  const std::string mesh = "nx=\"6\" ny=\"6\" nz=\"4\"";  // a coarser block: the test runs 11 processes
+  const size_t m = text.find(mesh);
+  EXPECT_NE(m, std::string::npos);
+  text.replace(m, mesh.size(), "nx=\"3\" ny=\"3\" nz=\"3\"");
+  const std::string path = dir + "/indent20.xml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Every output of `ref` is in `out` with the same bytes (but the timed summary and the
+// checkpoint, which holds wall times), and `out` has nothing else but a checkpoint.
+void ExpectSameOutputs(const std::string& ref, const std::string& out, const std::string& what) {
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(ref)) {
+    const std::string name = e.path().filename().string();
+    if (name == "summary.txt" || name == "checkpoint.bin") continue;
+    ASSERT_TRUE(fs::exists(out + "/" + name)) << what << ": " << name << " missing";
+    EXPECT_TRUE(Slurp(ref + "/" + name) == Slurp(out + "/" + name)) << what << ": " << name << " differs";
+    ++compared;
+  }
+  EXPECT_GE(compared, 10) << what;  // PVD, 8 VTU files, reactions, contact
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(fs::exists(ref + "/" + name) || name == "checkpoint.bin") << what << ": stray file " << name;
+  }
+}
+
+}  // namespace resume
+
+// kill -9 (SIGKILL, through the COSIM_KILL_AT test hook: no buffer flushed) while a checkpoint is
+// being written, right after one, and between checkpoints, several times in one run; each time
+// `--resume` continues, and the final outputs equal the uninterrupted run's byte for byte.
+TEST(RunCliTest, KilledRunsResumeToTheUninterruptedResultBitwise) {
+  const cosim::test::ScratchDir scratch;
+  const std::string problem = resume::TwentyStepContactProblem(scratch.path());
+  const std::string cmd = kExe + " run " + problem + " --checkpoint 3 --threads 2 --quiet";
+  const std::string ref = scratch / "ref";
+  ASSERT_EQ(Shell(cmd + " --out " + ref + " > " + ref + ".log 2>&1"), 0) << Slurp(ref + ".log");
+  ASSERT_TRUE(fs::exists(ref + "/checkpoint.bin"));
+  // Each chain: where each process of the run is killed, then a last resume that finishes.
+  const std::vector<std::vector<std::string>> chains = {
+      {"step:5", "checkpoint_tmp:1", "step:4"},  // mid-interval, during a write, mid-interval again
+      {"checkpoint:2", "step:1", "checkpoint_tmp:2"},
+      {"checkpoint_tmp:1"},  // before the first checkpoint exists: a fresh start is needed
+  };
+  int kills = 0;
+  for (size_t c = 0; c < chains.size(); ++c) {
+    const std::string out = scratch / ("chain" + std::to_string(c));
+    const std::string log = out + ".log";
+    bool started = false;
+    for (const std::string& kill : chains[c]) {
+      const bool can_resume = fs::exists(out + "/checkpoint.bin");
+      const std::string how = started && can_resume ? " --resume " + out : " --out " + out;
+      const int rc = Shell("COSIM_KILL_AT=" + kill + " " + cmd + how + " >> " + log + " 2>&1");
+      ASSERT_EQ(rc, 128 + 9) << "not killed at " << kill << ": " << Slurp(log);
+      ++kills;
+      started = true;
+    }
+    const bool can_resume = fs::exists(out + "/checkpoint.bin");
+    ASSERT_EQ(Shell(cmd + (can_resume ? " --resume " : " --out ") + out + " >> " + log + " 2>&1"), 0) << Slurp(log);
+    if (can_resume) {
+      EXPECT_NE(Slurp(log).find("resumed from"), std::string::npos);
+    }
+    resume::ExpectSameOutputs(ref, out, "chain " + std::to_string(c));
+  }
+  EXPECT_EQ(kills, 7);
+}
+
+TEST(RunCliTest, ResumeRefusesChangedInputsAndSettings) {
+  const cosim::test::ScratchDir scratch;
+  const std::string problem = resume::TwentyStepContactProblem(scratch.path());
+  const std::string out = scratch / "out", log = scratch / "log";
+  const std::string cmd = kExe + " run " + problem + " --checkpoint 3 --quiet";
+  ASSERT_EQ(Shell("COSIM_KILL_AT=step:7 " + cmd + " --out " + out + " > " + log + " 2>&1"), 137) << Slurp(log);
+  // Other solver flags than the run had: refused, naming both.
+  EXPECT_EQ(Shell(cmd + " --method newton --resume " + out + " > " + log + " 2>&1"), 1);
+  EXPECT_NE(Slurp(log).find("cannot resume: the run was started with the solver flags ''"), std::string::npos)
+      << Slurp(log);
+  // The problem file edited since: refused.
+  std::ofstream(problem, std::ios::app) << "<!-- edited -->\n";
+  EXPECT_EQ(Shell(cmd + " --resume " + out + " > " + log + " 2>&1"), 1);
+  EXPECT_NE(Slurp(log).find("cannot resume: the problem file changed"), std::string::npos) << Slurp(log);
+  // No checkpoint at all: a clear error naming the file.
+  EXPECT_EQ(Shell(cmd + " --resume " + scratch.Sub("empty") + " > " + log + " 2>&1"), 1);
+  EXPECT_NE(Slurp(log).find("checkpoint.bin: cannot open the checkpoint"), std::string::npos) << Slurp(log);
+}

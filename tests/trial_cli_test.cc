@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -129,3 +130,45 @@ TEST(TrialCliTest, BoxLiftDryRunScalesFitsAndNormalisesByThePeak) {
 }
 
 }  // namespace
+
+// The co-simulation with its FE steps, killed with SIGKILL (the COSIM_KILL_AT test hook)
+// during a checkpoint write, right after one and between checkpoints, and resumed each
+// time: the outputs end byte for byte equal to the uninterrupted run's. The box-lift
+// trial's isometric activation sweep at q_ref (skeleton, EMG, the coarse shoulder model
+// with its contact pairs): 4 hold steps and 8 ramp-and-hold steps, a checkpoint every 2.
+TEST(TrialCliTest, KilledCoSimulationResumesToTheUninterruptedResultBitwise) {
+  const cosim::test::ScratchDir scratch;
+  const std::string cmd = std::string(COSIM_EXE) + " trial run " + COSIM_SOURCE_DIR +
+                          "/examples/box_lift/box_lift.xml --isometric 0.1 --at-reference --checkpoint 2 "
+                          "--threads 2 --quiet";
+  const std::string ref = scratch / "ref";
+  ASSERT_EQ(Shell(cmd + " --out " + ref + " > " + ref + ".log 2>&1"), 0) << Slurp(ref + ".log");
+  const std::vector<std::vector<std::string>> chains = {
+      {"step:3", "checkpoint_tmp:1", "checkpoint:2"},
+      {"checkpoint:1", "step:6"},
+  };
+  for (size_t c = 0; c < chains.size(); ++c) {
+    const std::string out = scratch / ("chain" + std::to_string(c)), log = out + ".log";
+    for (size_t k = 0; k < chains[c].size(); ++k) {
+      const std::string how = k > 0 ? " --resume " + out : " --out " + out;
+      ASSERT_EQ(Shell("COSIM_KILL_AT=" + chains[c][k] + " " + cmd + how + " >> " + log + " 2>&1"), 137)
+          << "not killed at " << chains[c][k] << ": " << Slurp(log);
+      ASSERT_TRUE(fs::exists(out + "/checkpoint.bin")) << chains[c][k];
+    }
+    ASSERT_EQ(Shell(cmd + " --resume " + out + " >> " + log + " 2>&1"), 0) << Slurp(log);
+    int compared = 0;
+    for (const auto& e : fs::directory_iterator(ref)) {
+      const std::string name = e.path().filename().string();
+      if (name == "summary.txt" || name == "checkpoint.bin") continue;
+      ASSERT_TRUE(fs::exists(out + "/" + name)) << name;
+      EXPECT_TRUE(Slurp(ref + "/" + name) == Slurp(out + "/" + name)) << "chain " << c << ": " << name << " differs";
+      ++compared;
+    }
+    EXPECT_GE(compared, 20) << "CSV tables, STO, PVD, VTU of muscles and bones";
+    EXPECT_NE(Slurp(out + "/summary.txt").find("completed, 8 steps"), std::string::npos) << Slurp(out + "/summary.txt");
+  }
+  // Other options than the run had: refused with what to give.
+  const std::string log = scratch / "other.log";
+  EXPECT_EQ(Shell(cmd + " --passive --resume " + scratch / "chain0" + " > " + log + " 2>&1"), 1);
+  EXPECT_NE(Slurp(log).find("cannot resume: the run was started with options"), std::string::npos) << Slurp(log);
+}

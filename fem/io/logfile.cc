@@ -24,7 +24,7 @@ bool IsKnownLogVariable(LogRecord::Kind kind, const std::string& name) {
 
 LogfileWriter::LogfileWriter(const std::vector<LogRecord>& records, const std::string& out_dir,
                              const std::string& main_file, std::vector<long> node_ids,
-                             std::vector<long> element_ids, int num_nodes, int num_elements)
+                             std::vector<long> element_ids, int num_nodes, int num_elements, bool append)
     : records_(records),
       node_ids_(std::move(node_ids)),
       element_ids_(std::move(element_ids)),
@@ -35,7 +35,7 @@ LogfileWriter::LogfileWriter(const std::vector<LogRecord>& records, const std::s
     if (r.file.empty()) {
       if (main_stream_ < 0) {
         const std::string name = main_file.empty() ? "cosim.log" : main_file;
-        Open((fs::path(out_dir) / fs::path(name).filename()).string());
+        Open((fs::path(out_dir) / fs::path(name).filename()).string(), append);
         main_stream_ = static_cast<int>(streams_.size()) - 1;
       }
       record_stream_.push_back(main_stream_);
@@ -45,7 +45,7 @@ LogfileWriter::LogfileWriter(const std::vector<LogRecord>& records, const std::s
       for (size_t s = 0; s < streams_.size(); ++s)
         if (streams_[s].path == path) idx = static_cast<int>(s);
       if (idx < 0) {
-        Open(path);
+        Open(path, append);
         idx = static_cast<int>(streams_.size()) - 1;
       }
       record_stream_.push_back(idx);
@@ -53,10 +53,10 @@ LogfileWriter::LogfileWriter(const std::vector<LogRecord>& records, const std::s
   }
 }
 
-std::ofstream& LogfileWriter::Open(const std::string& path) {
+std::ofstream& LogfileWriter::Open(const std::string& path, bool append) {
   Stream s;
   s.path = path;
-  s.out = std::make_unique<std::ofstream>(path, std::ios::trunc);
+  s.out = std::make_unique<std::ofstream>(path, append ? std::ios::app : std::ios::trunc);
   if (!*s.out) throw std::runtime_error(path + ": cannot create the logfile");
   streams_.push_back(std::move(s));
   return *streams_.back().out;

@@ -39,12 +39,12 @@ class LogfileWriter {
   // value(kind, index, variable): the value for 0-based node / element index.
   using Evaluator = std::function<double(LogRecord::Kind, int, const std::string&)>;
 
-  // Opens (truncates) the files in out_dir. main_file "" -> records without a
+  // Opens (truncates; append: appends to, for a resumed run) the files in out_dir. main_file "" -> records without a
   // file are written to "<out_dir>/cosim.log". ids: index -> printed id for
   // nodes / elements (empty: index + 1). num_nodes / num_elements give "all".
   LogfileWriter(const std::vector<LogRecord>& records, const std::string& out_dir,
                 const std::string& main_file, std::vector<long> node_ids,
-                std::vector<long> element_ids, int num_nodes, int num_elements);
+                std::vector<long> element_ids, int num_nodes, int num_elements, bool append = false);
 
   void Write(int step, double time, const Evaluator& value);
   // Paths of the files written (main first if used).
@@ -55,7 +55,7 @@ class LogfileWriter {
     std::string path;
     std::unique_ptr<std::ofstream> out;
   };
-  std::ofstream& Open(const std::string& path);
+  std::ofstream& Open(const std::string& path, bool append);
   std::vector<LogRecord> records_;
   std::vector<int> record_stream_;  // index into streams_
   std::vector<Stream> streams_;

@@ -121,13 +121,14 @@ FeSession::FeSession(const Problem& problem, const RunOptions& options, const So
   if (!root_) return;  // only process 0 writes
   if (contact_) {
     const std::string path = (fs::path(options.out_dir) / "contact.csv").string();
-    contact_csv_ = std::make_unique<std::ofstream>(path, std::ios::trunc);
+    contact_csv_ = std::make_unique<std::ofstream>(path, options.resume ? std::ios::app : std::ios::trunc);
     contact_csv_path_ = path;
     if (!*contact_csv_) throw std::runtime_error(path + ": cannot create the contact file");
-    *contact_csv_ << "# per contact pair and converged step: force on the slave body [N], sum of "
-                     "nodal normal forces [N], max penetration [mm], contact area [mm^2], "
-                     "energy [mJ], active points\n"
-                  << "time,pair,Fx,Fy,Fz,normal_force,max_penetration,area,energy,active_points\n";
+    if (!options.resume)
+      *contact_csv_ << "# per contact pair and converged step: force on the slave body [N], sum of "
+                       "nodal normal forces [N], max penetration [mm], contact area [mm^2], "
+                       "energy [mJ], active points\n"
+                    << "time,pair,Fx,Fy,Fz,normal_force,max_penetration,area,energy,active_points\n";
     contact_csv_->flush();
     summary_.files.push_back(path);
   }
@@ -140,11 +141,12 @@ FeSession::FeSession(const Problem& problem, const RunOptions& options, const So
   for (const std::string& f : problem.output.fields) want_disp_ |= f == "displacement";
   for (const ReactionSpec& r : problem.reactions) {
     const std::string path = (fs::path(options.out_dir) / r.file).string();
-    auto out = std::make_unique<std::ofstream>(path, std::ios::trunc);
+    auto out = std::make_unique<std::ofstream>(path, options.resume ? std::ios::app : std::ios::trunc);
     if (!*out) throw std::runtime_error(path + ": cannot create the reaction file");
-    *out << "# reaction on node set '" << r.node_set << "' [N], moment about (" << Fmt(r.point(0))
-         << ", " << Fmt(r.point(1)) << ", " << Fmt(r.point(2)) << ") mm [N mm]\n"
-         << "time,Fx,Fy,Fz,Mx,My,Mz\n";
+    if (!options.resume)
+      *out << "# reaction on node set '" << r.node_set << "' [N], moment about (" << Fmt(r.point(0))
+           << ", " << Fmt(r.point(1)) << ", " << Fmt(r.point(2)) << ") mm [N mm]\n"
+           << "time,Fx,Fy,Fz,Mx,My,Mz\n";
     out->flush();
     if (!*out) throw std::runtime_error(path + ": write failed (disk full?)");
     summary_.files.push_back(path);
@@ -154,12 +156,70 @@ FeSession::FeSession(const Problem& problem, const RunOptions& options, const So
   if (!problem.log_records.empty()) {
     logfile_ = std::make_unique<LogfileWriter>(problem.log_records, options.out_dir, problem.logfile,
                                                problem.node_ids, problem.element_ids, mesh.NumNodes(),
-                                               mesh.NumElements());
+                                               mesh.NumElements(), options.resume);
     for (const std::string& p : logfile_->paths()) summary_.files.push_back(p);
   }
 }
 
 FeSession::~FeSession() = default;
+
+void FeSession::SaveOutputs(Checkpoint* c) const {
+  if (!root_) return;
+  std::vector<std::string> names;  // the text outputs that grow row by row
+  if (contact_csv_) names.push_back(fs::path(contact_csv_path_).filename().string());
+  for (const std::string& p : reaction_csv_path_) names.push_back(fs::path(p).filename().string());
+  if (logfile_)
+    for (const std::string& p : logfile_->paths()) names.push_back(fs::path(p).filename().string());
+  SaveFileSizes("outputs", options_.out_dir, names, c);
+  std::vector<double> times;
+  std::string files, surfaces;
+  if (vtu_) {
+    for (size_t i = 0; i < vtu_->entries().size(); ++i) {
+      times.push_back(vtu_->entries()[i].first);
+      files += vtu_->entries()[i].second + "\n";
+      for (const std::string& f : vtu_->surface_files()[i]) surfaces += f + "\t";
+      surfaces += "\n";
+    }
+  }
+  c->SetDoubles("outputs.series.times", times);
+  c->SetString("outputs.series.files", files);
+  c->SetString("outputs.series.surfaces", surfaces);
+}
+
+void FeSession::RestoreOutputs(const Checkpoint& c) {
+  if (!root_) return;
+  TruncateToCheckpoint(c, "outputs", options_.out_dir);
+  const std::vector<double>& times = c.Doubles("outputs.series.times");
+  auto split = [](const std::string& s, char sep) {
+    std::vector<std::string> out;
+    for (size_t a = 0, b; a < s.size(); a = b + 1) {
+      b = s.find(sep, a);
+      if (b == std::string::npos) b = s.size();
+      out.push_back(s.substr(a, b - a));
+    }
+    return out;
+  };
+  const std::vector<std::string> files = split(c.String("outputs.series.files"), '\n');
+  const std::vector<std::string> lines = split(c.String("outputs.series.surfaces"), '\n');
+  if (files.size() != times.size() || lines.size() != times.size())
+    throw std::runtime_error(c.source() + ": checkpoint VTU series has " + std::to_string(times.size()) + " times, " +
+                             std::to_string(files.size()) + " files and " + std::to_string(lines.size()) +
+                             " surface lists");
+  if (!vtu_) {
+    if (!times.empty()) throw std::runtime_error(c.source() + ": checkpoint has a VTU series, the problem writes none");
+    return;
+  }
+  std::vector<std::pair<double, std::string>> entries;
+  std::vector<std::vector<std::string>> surf;
+  for (size_t i = 0; i < times.size(); ++i) {
+    entries.emplace_back(times[i], files[i]);
+    std::vector<std::string> s = split(lines[i], '\t');
+    surf.push_back(std::move(s));
+  }
+  for (const auto& e : entries) summary_.files.push_back((fs::path(options_.out_dir) / e.second).string());
+  summary_.outputs_written = static_cast<int>(entries.size());
+  vtu_->Restore(std::move(entries), std::move(surf));
+}
 
 int FeSession::RigidSurfaceIndex(const std::string& name) const {
   for (size_t i = 0; i < problem_.rigid_surfaces.size(); ++i)
@@ -332,8 +392,84 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   FeSession session(problem, options);
   Solver& solver = session.solver();
   State state = State::Zero(problem.model);
-  session.Write(state, 0, true);
   int step = 0;
+  // Checkpoints: the state, the contact multipliers, the sparsity pattern, the
+  // step controller's totals and step size, and the sizes of the outputs.
+  const bool distributed = options.comm && options.comm->Size() > 1;
+  if (distributed && options.resume)
+    throw std::runtime_error("run: --resume is for single-process runs");
+  const std::string ckpt_path = (fs::path(options.out_dir) / "checkpoint.bin").string();
+  const std::string fingerprint = problem.source.empty() ? std::string() : FingerprintFiles({problem.source});
+  RunCheckpointing ck;
+  ck.every = distributed ? 0 : options.checkpoint_every;
+  ck.save = [&](const State& s, const RunResult& totals, double dt_next) {
+    Checkpoint c;
+    c.SetString("kind", "cosim run");
+    c.SetString("fingerprint", fingerprint);
+    c.SetString("settings", options.settings);
+    c.SetInt("threads", omp_get_max_threads());
+    c.SetInt("step", step);
+    c.SetDouble("dt_next", dt_next);
+    c.SetInts("totals", {totals.steps, totals.failed_attempts, totals.iterations, totals.factorizations,
+                         totals.linear_iterations});
+    c.SetDoubles("times", {totals.assemble_seconds, totals.factor_seconds, totals.solve_seconds,
+                           totals.analyze_seconds, totals.wall_seconds});
+    SaveState(s, "state", &c);
+    if (session.contact()) c.SetDoubles("contact", session.contact()->SaveCommitted());
+    std::vector<std::int64_t> pairs;
+    for (const auto& [a, b] : solver.PatternPairs()) pairs.insert(pairs.end(), {a, b});
+    c.SetInts("pattern", pairs);
+    session.SaveOutputs(&c);
+    c.WriteAtomic(ckpt_path);
+    solver.ForgetFactorization();  // the next step starts as a resumed run's does
+  };
+  if (options.resume) {
+    const Checkpoint c = Checkpoint::Read(ckpt_path);
+    auto refuse = [&](const std::string& why) { throw std::runtime_error(ckpt_path + ": cannot resume: " + why); };
+    if (c.String("kind") != "cosim run") refuse("it is a checkpoint of a '" + c.String("kind") + "' run");
+    if (c.String("fingerprint") != fingerprint)
+      refuse("the problem file changed since the checkpoint was written (" + problem.source + ")");
+    if (c.String("settings") != options.settings)
+      refuse("the run was started with the solver flags '" + c.String("settings") + "', this one has '" +
+             options.settings + "'");
+    if (c.Int("threads") != omp_get_max_threads() && session.root())
+      log << "resume: the checkpoint was written with " << c.Int("threads") << " threads, this run has "
+          << omp_get_max_threads() << ": results agree to the solver tolerance, not bitwise\n";
+    session.RestoreOutputs(c);
+    const std::vector<std::int64_t>& pairs = c.Ints("pattern");
+    if (pairs.size() % 2) refuse("the sparsity pattern record is malformed");
+    std::vector<std::pair<int, int>> pp;
+    const int nn = problem.model.mesh.NumNodes();
+    for (size_t k = 0; k < pairs.size(); k += 2) {
+      if (pairs[k] < 0 || pairs[k + 1] < 0 || pairs[k] >= nn || pairs[k + 1] >= nn)
+        refuse("the sparsity pattern names a node outside the mesh");
+      pp.emplace_back(static_cast<int>(pairs[k]), static_cast<int>(pairs[k + 1]));
+    }
+    solver.RestorePattern(pp);
+    if (session.contact()) session.contact()->LoadCommitted(c.Doubles("contact"));
+    state = LoadState(c, "state", problem.model);
+    const std::vector<std::int64_t>& k = c.Ints("totals");
+    const std::vector<double>& t = c.Doubles("times");
+    if (k.size() != 5 || t.size() != 5) refuse("its totals are malformed");
+    ck.resume = true;
+    ck.resume_totals.steps = static_cast<int>(k[0]);
+    ck.resume_totals.failed_attempts = static_cast<int>(k[1]);
+    ck.resume_totals.iterations = static_cast<int>(k[2]);
+    ck.resume_totals.factorizations = static_cast<int>(k[3]);
+    ck.resume_totals.linear_iterations = k[4];
+    ck.resume_totals.assemble_seconds = t[0];
+    ck.resume_totals.factor_seconds = t[1];
+    ck.resume_totals.solve_seconds = t[2];
+    ck.resume_totals.analyze_seconds = t[3];
+    ck.resume_totals.wall_seconds = t[4];
+    ck.resume_dt = c.Double("dt_next");
+    if (!(ck.resume_dt > 0)) refuse("its step size is not positive");
+    step = static_cast<int>(c.Int("step"));
+    if (session.root())
+      log << "resumed from " << ckpt_path << " at t = " << Fmt(state.time) << " s (step " << step << ")\n";
+  } else {
+    session.Write(state, 0, true);
+  }
   auto observer = [&](const State& s, const StepReport& rep) {
     ++step;
     if (options.verbose && session.root()) {
@@ -342,8 +478,10 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
       log << "\n";
     }
     session.Write(s, step, session.IsOutputStep(s, step));
+    KillPoint("step");
   };
-  RunResult result = solver.Run(&state, observer, options.quiet || !session.root() ? nullptr : &log);
+  RunResult result =
+      solver.Run(&state, observer, options.quiet || !session.root() ? nullptr : &log, {}, &ck);
   RunSummary sum = session.summary();
   sum.result = result;
   if (!session.root()) return sum;  // process 0 reports

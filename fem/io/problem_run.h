@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fem/io/checkpoint.h"
 #include "fem/io/field.h"
 #include "fem/io/logfile.h"
 #include "fem/io/vtu_writer.h"
@@ -32,6 +33,16 @@ struct RunOptions {
   // Distributed runs (several processes): every process solves, only
   // process 0 writes files and the log. nullptr: one process.
   const Communicator* comm = nullptr;
+  // Continue the outputs already in out_dir (a run resumed from a
+  // checkpoint): text outputs are opened for appending, without headers;
+  // FeSession::RestoreOutputs then cuts them back to the checkpoint.
+  bool resume = false;
+  // RunProblem: a checkpoint (<out>/checkpoint.bin) every N converged steps
+  // (0: none; single-process runs only), and with `resume` continuing from it.
+  int checkpoint_every = 10;
+  // What else decides the answer (e.g. command-line solver flags): recorded in
+  // a checkpoint, and a resumed run must have the same.
+  std::string settings;
 };
 
 struct RunSummary {
@@ -73,6 +84,12 @@ class FeSession {
   std::string Summary(const RunResult& result, const State& state, double wall_seconds) const;
   void WriteSummary(const std::string& text);
   const RunSummary& summary() const { return summary_; }
+  // Checkpoints: the sizes of the text outputs (reaction, contact CSVs,
+  // logfiles) and the VTU series under "outputs.", and, in a resumed session,
+  // cutting the outputs back to them so that what was written after the
+  // checkpoint is written again, once. Process 0 only (others: no-ops).
+  void SaveOutputs(Checkpoint* c) const;
+  void RestoreOutputs(const Checkpoint& c);
 
  private:
   const Problem& problem_;

@@ -353,6 +353,16 @@ std::string VtuSeriesWriter::Write(double time, const Mesh& mesh, const Eigen::M
   return path;
 }
 
+void VtuSeriesWriter::Restore(std::vector<std::pair<double, std::string>> entries,
+                              std::vector<std::vector<std::string>> surface_files) {
+  if (entries.size() != surface_files.size())
+    throw std::invalid_argument(pvd_path() + ": restoring " + std::to_string(entries.size()) + " entries with " +
+                                std::to_string(surface_files.size()) + " surface lists");
+  entries_ = std::move(entries);
+  surface_files_ = std::move(surface_files);
+  WritePvd();
+}
+
 void VtuSeriesWriter::WritePvd() const {
   std::ostringstream x;
   x << "<?xml version=\"1.0\"?>\n"

@@ -63,6 +63,13 @@ class VtuSeriesWriter {
 
   std::string pvd_path() const;
   const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  const std::vector<std::vector<std::string>>& surface_files() const { return surface_files_; }
+  // A resumed run: the series as it was at a checkpoint (entries() and
+  // surface_files() then); the .pvd is rewritten to list exactly those, and
+  // the next Write continues the numbering. Throws std::invalid_argument if
+  // the sizes differ.
+  void Restore(std::vector<std::pair<double, std::string>> entries,
+               std::vector<std::vector<std::string>> surface_files);
 
  private:
   void WritePvd() const;
