@@ -62,6 +62,7 @@ const char* SolverFlagsHelp() {
   return "  solver (override the file's <step>/<linear_solver>; fem/io/PROBLEM_FORMAT.md):\n"
          "  --method M            newton (default) | modified-newton | bfgs\n"
          "  --predictor P         tangent (default) | extrapolate (from the last two steps)\n"
+         "                        | quadratic (the parabola through the last three)\n"
          "  --max-updates N       BFGS updates per factorisation (default 10)\n"
          "  --max-iterations N    Newton iterations per step (default 25)\n"
          "  --residual-tol X      relative residual (default 1e-8; 0 = off)\n"

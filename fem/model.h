@@ -113,6 +113,9 @@ struct State {
   // The previous converged step (displacement predictor): u at time - dt_prev.
   Eigen::VectorXd u_prev;  // empty before the first step [mm]
   double dt_prev = 0.0;    // [s]
+  // The one before (quadratic predictor): u at time - dt_prev - dt_prev2.
+  Eigen::VectorXd u_prev2;  // empty before the second step [mm]
+  double dt_prev2 = 0.0;    // [s]
   // Activation applied per region in the step that produced this state
   // (empty: the model's curves at `time`).
   std::vector<double> region_activation;

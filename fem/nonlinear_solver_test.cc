@@ -77,7 +77,7 @@ INSTANTIATE_TEST_SUITE_P(
     AllMethods, MethodTest,
     ::testing::Combine(::testing::Values(NonlinearMethod::kNewton, NonlinearMethod::kModifiedNewton,
                                          NonlinearMethod::kBfgs),
-                       ::testing::Values(Predictor::kTangent, Predictor::kExtrapolate)),
+                       ::testing::Values(Predictor::kTangent, Predictor::kExtrapolate, Predictor::kQuadratic)),
     [](const auto& info) {
       std::string n = std::string(Name(std::get<0>(info.param))) + "_" + Name(std::get<1>(info.param));
       for (char& c : n)
@@ -110,6 +110,52 @@ TEST(QuasiNewton, AttachedEndRotationIsExactRigidMotion) {
   for (int n = 0; n < model.mesh.NumNodes(); ++n)
     err = std::max(err, (model.mesh.nodes[n] + state.u.segment<3>(3 * n) - X_WB * model.mesh.nodes[n]).norm());
   EXPECT_LT(err, 1e-7);
+}
+
+// A body held by one attachment that accelerates uniformly (x = a t^2 / 2, steps of
+// varying size): the exact solution is that rigid translation. The quadratic predictor
+// reproduces a parabola exactly, so from the third step on its first iterate is the
+// answer (residual at round-off, no iteration); the linear one is O(dt^2) off and iterates.
+// Neither needs the full-Newton fallback: what the extrapolated attachment misses is imposed
+// through the tangent (setting it outright sheared the elements at the attachment, and
+// BFGS from there inverted one).
+TEST(Predictors, QuadraticIsExactUnderUniformAcceleration) {
+  Model model = MakeModel(UpgradeToTet10(MakeBox(2, 2, 4, 1.0, 1.0, 2.0)), NeoHookeanMaterial(1.0, 1e3));
+  RigidAttachment bone;
+  bone.name = "bone";
+  bone.node_set = "zmin";
+  model.rigid = {bone};
+  auto run = [&](Predictor p) {
+    SolverOptions o;
+    o.newton.method = NonlinearMethod::kBfgs;
+    o.newton.predictor = p;
+    o.newton.tol = {1e-6, 1e-6, 0.0};  // as the co-simulation's (1e-5), a little tighter
+    Solver solver(model, o);
+    State state = State::Zero(model);
+    std::vector<StepReport> reps;
+    for (double dt : {0.1, 0.1, 0.05, 0.1, 0.2, 0.15}) {
+      StepInputs in;
+      const double t = state.time + dt;
+      in.rigid_poses = {Eigen::Isometry3d(Eigen::Translation3d(0.3 * t * t, -0.2 * t * t, 0.5 * t * t))};
+      reps.push_back(solver.Step(&state, dt, in));
+      EXPECT_TRUE(reps.back().converged) << reps.back().reason;
+    }
+    double err = 0;
+    const Eigen::Vector3d x(0.3, -0.2, 0.5);
+    for (int n = 0; n < model.mesh.NumNodes(); ++n)
+      err = std::max(err, (state.u.segment<3>(3 * n) - x * state.time * state.time).norm());
+    EXPECT_LT(err, 1e-6 * 0.5 * 0.49) << Name(p);  // the tolerance of the last step's motion
+    return reps;
+  };
+  const std::vector<StepReport> quad = run(Predictor::kQuadratic), lin = run(Predictor::kExtrapolate);
+  for (size_t k = 2; k < quad.size(); ++k) {
+    ASSERT_FALSE(quad[k].residual_history.empty());
+    EXPECT_LT(quad[k].residual_history.front(), 1e-10) << "step " << k;
+    EXPECT_EQ(quad[k].iterations, 0) << "step " << k;
+    EXPECT_FALSE(quad[k].newton_fallback) << "step " << k;
+    EXPECT_FALSE(lin[k].newton_fallback) << "step " << k;
+    EXPECT_GT(lin[k].iterations, 0) << "step " << k;  // O(dt^2) off: it has to iterate
+  }
 }
 
 // Implicit dynamics: BFGS gives the same trajectory as Newton (the step load

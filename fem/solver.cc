@@ -1,5 +1,6 @@
 #include "fem/solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -32,34 +33,56 @@ StepReport Solver::Step(State* state, double dt, const StepInputs& inputs) {
   const double t1 = state->time + dt;
   const StepLoads loads = op_.Loads(t1, inputs);
   ti_.Begin(*state, dt);
-  const std::vector<char>& constrained = op_.constrained();
   // Predictor.
   Eigen::VectorXd u = state->u;
-  bool tangent = true;
-  const bool extrapolate = options_.newton.predictor == Predictor::kExtrapolate &&
-                           state->u_prev.size() == state->u.size() && state->dt_prev > 0;
-  if (extrapolate) {
+  const Predictor pred = options_.newton.predictor;
+  const bool extrapolate = pred != Predictor::kTangent && state->u_prev.size() == state->u.size() &&
+                           state->dt_prev > 0;
+  const bool quadratic = extrapolate && pred == Predictor::kQuadratic &&
+                         state->u_prev2.size() == state->u.size() && state->dt_prev2 > 0;
+  if (quadratic) {
+    // Lagrange parabola through (-h1 - h2, u_prev2), (-h1, u_prev), (0, u), evaluated at dt.
+    const double h1 = state->dt_prev, h2 = state->dt_prev2;
+    const double l0 = (dt + h1) * dt / (h2 * (h1 + h2));
+    const double l1 = -(dt + h1 + h2) * dt / (h1 * h2);
+    const double l2 = (dt + h1 + h2) * (dt + h1) / ((h1 + h2) * h1);
+    u = l2 * state->u + l1 * state->u_prev + l0 * state->u_prev2;
+  } else if (extrapolate) {
     u += (dt / state->dt_prev) * (state->u - state->u_prev);
+  }
+  // The prescribed dofs are extrapolated like the others, and what they miss of their
+  // prescribed values is imposed through the tangent in Newton's first iteration (the free
+  // dofs next to them follow smoothly). Setting them to their values outright would shear
+  // the layer of elements at a moving attachment: in a nearly incompressible body a small
+  // mismatch there is a large residual, and a quasi-Newton iterate from it can invert elements.
+  // A mismatch at round-off (an exact extrapolation) is no increment to impose.
+  if (extrapolate) {
+    const std::vector<char>& constrained = op_.constrained();
+    const double floor = op_.length_floor();
     for (Eigen::Index i = 0; i < u.size(); ++i)
-      if (constrained[i]) u(i) = loads.u_prescribed(i);
-    tangent = false;
+      if (constrained[i] &&
+          std::abs(u(i) - loads.u_prescribed(i)) <= 1e-12 * std::max(std::abs(loads.u_prescribed(i)), floor))
+        u(i) = loads.u_prescribed(i);
   }
   Eigen::VectorXd f_int;
-  StepReport rep = nl_.Solve(loads, ti_, tangent, &u, &f_int);
+  Eigen::VectorXd u_start = u;  // the first iterate, for a full-Newton retry
+  StepReport rep = nl_.Solve(loads, ti_, true, &u, &f_int);
   if (!rep.converged && extrapolate && rep.residual_history.empty()) {
     // The extrapolated state could not even be assembled (an element turned
     // inside out): start again from the last converged state.
     const StepReport first = rep;
-    u = state->u;
+    u = u_start = state->u;
     rep = nl_.Solve(loads, ti_, true, &u, &f_int);
     rep.assemble_seconds += first.assemble_seconds;
   }
   if (!rep.converged && nl_.quasi_newton() && !rep.residual_history.empty()) {
     // Quasi-Newton stalled: the same step with full Newton before the
-    // caller cuts it back.
+    // caller cuts it back, from the same first iterate (an extrapolated one is
+    // much nearer the answer than the step's start, which the whole increment
+    // of a fast bone motion would distort).
     op_.Rollback();
     const StepReport qn = rep;
-    u = state->u;
+    u = std::move(u_start);
     rep = nl_.Solve(loads, ti_, true, &u, &f_int, true);
     rep.assemble_seconds += qn.assemble_seconds;
     rep.factor_seconds += qn.factor_seconds;
@@ -73,6 +96,8 @@ StepReport Solver::Step(State* state, double dt, const StepInputs& inputs) {
     return rep;
   }
   op_.Commit();
+  state->u_prev2 = std::move(state->u_prev);
+  state->dt_prev2 = state->dt_prev;
   state->u_prev = state->u;
   state->dt_prev = dt;
   ti_.Commit(u, t1, state);

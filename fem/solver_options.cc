@@ -63,7 +63,14 @@ const char* Name(NonlinearMethod m) {
   return "?";
 }
 
-const char* Name(Predictor p) { return p == Predictor::kTangent ? "tangent" : "extrapolate"; }
+const char* Name(Predictor p) {
+  switch (p) {
+    case Predictor::kTangent: return "tangent";
+    case Predictor::kExtrapolate: return "extrapolate";
+    case Predictor::kQuadratic: return "quadratic";
+  }
+  return "?";
+}
 
 NonlinearMethod ParseNonlinearMethod(const std::string& s) {
   if (s == "newton" || s == "full-newton") return NonlinearMethod::kNewton;
@@ -75,7 +82,8 @@ NonlinearMethod ParseNonlinearMethod(const std::string& s) {
 Predictor ParsePredictor(const std::string& s) {
   if (s == "tangent") return Predictor::kTangent;
   if (s == "extrapolate") return Predictor::kExtrapolate;
-  throw std::invalid_argument("predictor '" + s + "' is not tangent or extrapolate");
+  if (s == "quadratic") return Predictor::kQuadratic;
+  throw std::invalid_argument("predictor '" + s + "' is not tangent, extrapolate or quadratic");
 }
 
 }  // namespace cosim::fem

@@ -38,11 +38,18 @@ enum class NonlinearMethod { kNewton, kModifiedNewton, kBfgs };
 // How the first iterate of a step is obtained.
 //  kTangent: the prescribed increment is imposed through the tangent at the
 //    start of the step (one linear solve; Newton's first iteration).
-//  kExtrapolate: u is extrapolated linearly from the last two converged
-//    states (no solve), the prescribed dofs take their new values exactly;
-//    falls back to kTangent on the first step. Smooth prescribed motions
-//    (bones) then start next to the answer.
-enum class Predictor { kTangent, kExtrapolate };
+//  kExtrapolate: every dof is extrapolated linearly from the last two
+//    converged states; what the prescribed dofs then miss of their new values
+//    is imposed through the tangent in Newton's first iteration (as kTangent
+//    does with the whole increment), so the free dofs next to a moving
+//    attachment follow it smoothly. Falls back to kTangent on the first step.
+//    Smooth prescribed motions (bones) then start next to the answer.
+//  kQuadratic: the same with the parabola through the last three converged
+//    states (their own step sizes); linear extrapolation when only two exist.
+//    Its error is O(dt^3) where the linear one is O(dt^2): under accelerating
+//    bone motion the first residual of a step is much smaller, so steps can be
+//    larger for the same iterations.
+enum class Predictor { kTangent, kExtrapolate, kQuadratic };
 
 // Convergence of a step: every test with a positive tolerance must hold.
 //  residual:     |R_free| <= residual_tol * max(|f_int|, |f_ext|, force floor)
@@ -125,7 +132,7 @@ const char* Name(NonlinearMethod m);
 const char* Name(Predictor p);
 // "newton" | "modified-newton" | "bfgs"; throws std::invalid_argument otherwise.
 NonlinearMethod ParseNonlinearMethod(const std::string& s);
-// "tangent" | "extrapolate"; throws std::invalid_argument otherwise.
+// "tangent" | "extrapolate" | "quadratic"; throws std::invalid_argument otherwise.
 Predictor ParsePredictor(const std::string& s);
 
 }  // namespace cosim::fem

@@ -254,6 +254,8 @@ void SaveState(const State& s, const std::string& prefix, Checkpoint* c) {
   c->SetVector(prefix + ".v", s.v);
   c->SetVector(prefix + ".a", s.a);
   c->SetVector(prefix + ".u_prev", s.u_prev);
+  c->SetDouble(prefix + ".dt_prev2", s.dt_prev2);
+  c->SetVector(prefix + ".u_prev2", s.u_prev2);
   c->SetDoubles(prefix + ".region_activation", s.region_activation);
 }
 
@@ -276,12 +278,14 @@ State LoadState(const Checkpoint& c, const std::string& prefix, const Model& mod
   s.v = vec(".v", true);
   s.a = vec(".a", true);
   s.u_prev = vec(".u_prev", true);
+  s.u_prev2 = vec(".u_prev2", true);
+  s.dt_prev2 = c.Double(prefix + ".dt_prev2");
   s.region_activation = c.Doubles(prefix + ".region_activation");
   if (!s.region_activation.empty() && s.region_activation.size() != model.mesh.region_names.size())
     throw std::runtime_error(c.source() + ": checkpoint record '" + prefix + ".region_activation' has " +
                              std::to_string(s.region_activation.size()) + " values, the model has " +
                              std::to_string(model.mesh.region_names.size()) + " regions");
-  if (!std::isfinite(s.time) || !std::isfinite(s.dt_prev))
+  if (!std::isfinite(s.time) || !std::isfinite(s.dt_prev) || !std::isfinite(s.dt_prev2))
     throw std::runtime_error(c.source() + ": checkpoint state time is not finite");
   return s;
 }
