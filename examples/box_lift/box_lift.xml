@@ -37,6 +37,6 @@
   <!-- The coarse model's curved Tet10 elements start with small vertex Jacobians: inversion is
        tested at the quadrature points (as FEBio and LS-DYNA do); the summary counts elements
        folded at a vertex. -->
-  <step dt="0.025" method="bfgs" predictor="extrapolate" inversion_check="quadrature"/>
+  <step dt="0.025" method="bfgs" predictor="quadratic" easy_iterations="8" inversion_check="quadrature"/>
   <output every="2" sections="20" bundles="6"/>
 </cosim_trial>

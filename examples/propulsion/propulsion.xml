@@ -50,6 +50,6 @@
   <!-- The SmartWheel recording (another session and chair) is read and its push cycles reported
        next to the kinematic ones (cycle times and push fraction), not synchronised with them. -->
   <wheel file="data/pushrimkinetics_propulsion.csv" torque="Mz" threshold="1"/>
-  <step dt="0.02" method="bfgs" predictor="extrapolate" inversion_check="quadrature"/>
+  <step dt="0.02" method="bfgs" predictor="quadratic" easy_iterations="8" inversion_check="quadrature"/>
   <output every="2" sections="20" bundles="6"/>
 </cosim_trial>
