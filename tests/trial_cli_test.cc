@@ -1,5 +1,6 @@
 // `cosim trial run --dry-run` end to end on the two shipped trials: the skeleton
 // (scaling, clusters, IK), the cycle and the EMG chain, without FE steps.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -133,7 +134,8 @@ TEST(TrialCliTest, BoxLiftDryRunScalesFitsAndNormalisesByThePeak) {
 
 // The co-simulation with its FE steps, killed with SIGKILL (the COSIM_KILL_AT test hook)
 // during a checkpoint write, right after one and between checkpoints, and resumed each
-// time: the outputs end byte for byte equal to the uninterrupted run's. The box-lift
+// time: the outputs end byte for byte equal to the uninterrupted run's, and a run on one
+// thread agrees with them to the solver tolerance. The box-lift
 // trial's isometric activation sweep at q_ref (skeleton, EMG, the coarse shoulder model
 // with its contact pairs): 4 hold steps and 8 ramp-and-hold steps, a checkpoint every 2.
 TEST(TrialCliTest, KilledCoSimulationResumesToTheUninterruptedResultBitwise) {
@@ -166,6 +168,44 @@ TEST(TrialCliTest, KilledCoSimulationResumesToTheUninterruptedResultBitwise) {
     }
     EXPECT_GE(compared, 20) << "CSV tables, STO, PVD, VTU of muscles and bones";
     EXPECT_NE(Slurp(out + "/summary.txt").find("completed, 8 steps"), std::string::npos) << Slurp(out + "/summary.txt");
+  }
+  // Determinism across thread counts: the same run on 1 thread agrees with the 2-thread one
+  // to the solver tolerance (the chains above, separate processes on 2 threads, equal it bitwise).
+  const std::string one = scratch / "one";
+  std::string cmd1 = cmd;
+  cmd1.replace(cmd1.find("--threads 2"), 11, "--threads 1");
+  ASSERT_EQ(Shell(cmd1 + " --out " + one + " > " + one + ".log 2>&1"), 0) << Slurp(one + ".log");
+  for (const char* csv : {"muscles.csv", "fiber_stretch.csv", "lines_of_action.csv"}) {
+    std::ifstream fa(ref + "/" + csv), fb(one + "/" + csv);
+    std::string la, lb;
+    std::vector<std::vector<double>> ra, rb;
+    auto numbers = [](const std::string& line) {
+      std::vector<double> v;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) {
+        char* end = nullptr;
+        const double x = std::strtod(cell.c_str(), &end);
+        v.push_back(end && *end == 0 && !cell.empty() ? x : 0.0);  // a name column: 0
+      }
+      return v;
+    };
+    while (std::getline(fa, la) && std::getline(fb, lb)) {
+      if (la.empty() || la[0] == '#' || la.rfind("time", 0) == 0) continue;
+      ra.push_back(numbers(la));
+      rb.push_back(numbers(lb));
+    }
+    ASSERT_GT(ra.size(), 8u) << csv;
+    ASSERT_EQ(ra.size(), rb.size()) << csv;
+    for (size_t j = 0; j < ra[0].size(); ++j) {
+      double scale = 0;
+      for (const auto& r : ra) scale = std::max(scale, std::abs(r[j]));
+      for (size_t i = 0; i < ra.size(); ++i) {
+        ASSERT_EQ(ra[i].size(), rb[i].size()) << csv << " row " << i;
+        // residual_tol 1e-5 of the force level: displacements and forces agree far better.
+        EXPECT_LE(std::abs(ra[i][j] - rb[i][j]), 1e-5 * scale + 1e-300) << csv << " row " << i << " column " << j;
+      }
+    }
   }
   // Other options than the run had: refused with what to give.
   const std::string log = scratch / "other.log";
