@@ -36,6 +36,8 @@ struct SyntheticTrial {
   int vtu_every = 2;                  // a PVD entry every N steps (and the last)
   double line_offset = 0;             // [mm] added to z of every line-of-action point
   double stretch_offset = 0;          // added to every MTU stretch
+  double displacement_offset = 0;     // [mm] added to x of every node's displacement (VTU)
+  double stress_offset = 0;           // [MPa] added to the passive fibre stress, twice to von Mises (VTU)
   bool write_sto = true;              // excitation.sto and ik.mot (false: keep a real dry run's)
 };
 
@@ -165,16 +167,20 @@ inline void WriteSyntheticTrial(const std::string& dir, const SyntheticTrial& c)
     Eigen::MatrixXd u(mesh.NumNodes(), 3);
     for (int a = 0; a < mesh.NumNodes(); ++a) {
       const Eigen::Vector3d& X = mesh.nodes[a];
-      u.row(a) << -0.5 * strain * X.x(), -0.5 * strain * X.y(), strain * X.z();
+      u.row(a) << -0.5 * strain * X.x() + c.displacement_offset, -0.5 * strain * X.y(), strain * X.z();
     }
-    fem::io::Field fs{"fiber_stretch", 1, {}};
-    for (int e = 0; e < mesh.NumElements(); ++e) fs.values.push_back(1 + strain * (1 + 0.5 * mesh.element_region[e]));
+    fem::io::Field fs{"fiber_stretch", 1, {}}, fp{"fiber_stress_passive", 1, {}}, vm{"von_mises", 1, {}};
+    for (int e = 0; e < mesh.NumElements(); ++e) {
+      fs.values.push_back(1 + strain * (1 + 0.5 * mesh.element_region[e]));
+      fp.values.push_back(0.02 * strain + c.stress_offset);
+      vm.values.push_back(0.005 * strain * (1 + mesh.element_region[e]) + 2 * c.stress_offset);
+    }
     Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
     up.translation() = Eigen::Vector3d(0, 0, 60 * strain);
     const std::vector<fem::TriSurface> bones = {
         SynBox({-15, -15, -12}, {15, 15, -2}, "scapula"),
         fem::Transformed(SynBox({-12, -12, 62}, {12, 12, 80}, "humerus"), up)};
-    w.Write(time(k), mesh, u, {}, {fs}, bones);
+    w.Write(time(k), mesh, u, {}, {fs, fp, vm}, bones);
   };
   for (int k = 0; k < rows; ++k)
     if (k % c.vtu_every == 0 || k + 1 == rows) write_frame(k);

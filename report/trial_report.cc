@@ -437,6 +437,70 @@ void KeyNumbers(Page& p, const std::vector<MuscleSeries>& ms, const std::vector<
   p.Raw(s.str());
 }
 
+// Field differences at the output times both runs wrote fields (their VTU files, the same
+// mesh): per region, the largest distance between the deformed positions of corresponding
+// nodes on the model's outer surface (the region's envelope: an upper bound of the
+// surface-to-surface distance, the study's MTU envelope difference), and the largest
+// differences of the element fields fibre stretch, passive fibre stress and von Mises stress
+// of the isotropic matrix.
+struct RegionDifference {
+  std::string region;
+  int times = 0;
+  double envelope = 0, stretch = 0, passive = 0, von_mises = 0;  // [mm], [-], [MPa], [MPa]
+};
+
+std::vector<RegionDifference> CompareFields(const TrialOutput& a, const TrialOutput& b, int* frames_compared) {
+  std::vector<RegionDifference> out;
+  *frames_compared = 0;
+  if (a.pvd_path.empty() || b.pvd_path.empty()) return out;
+  const fs::path da = fs::path(a.pvd_path).parent_path(), db = fs::path(b.pvd_path).parent_path();
+  std::vector<char> on_surface;
+  for (const PvdFrame& fa : a.frames) {
+    const PvdFrame* fb = nullptr;
+    for (const PvdFrame& c : b.frames)
+      if (SameTime(c.time, fa.time)) fb = &c;
+    if (!fb) continue;
+    const std::string pa = (da / fa.mesh_file).string(), pb = (db / fb->mesh_file).string();
+    if (!fs::exists(pa) || !fs::exists(pb)) continue;
+    const fem::io::VtuData va = fem::io::ReadVtuData(pa), vb = fem::io::ReadVtuData(pb);
+    const fem::Mesh& m = va.mesh;
+    if (m.NumNodes() != vb.mesh.NumNodes() || m.NumElements() != vb.mesh.NumElements() ||
+        m.region_names != vb.mesh.region_names)
+      throw ReportError(pb + ": not the mesh of " + pa + " (the runs are of different models)");
+    if (out.empty()) {
+      for (const std::string& r : m.region_names) out.push_back({r});
+      on_surface.assign(static_cast<size_t>(m.NumNodes()) * out.size(), 0);  // node x region
+      for (const fem::Facet& f : fem::BoundaryFacets(m)) {
+        if (f.element < 0) continue;
+        const int r = m.element_region[f.element];
+        for (int k = 0; k < f.num_nodes; ++k)
+          if (f.nodes[k] >= 0) on_surface[static_cast<size_t>(f.nodes[k]) * out.size() + r] = 1;
+      }
+    }
+    ++*frames_compared;
+    const fem::io::Field *ua = va.PointField("displacement"), *ub = vb.PointField("displacement");
+    if (ua && ub && ua->components == 3 && ub->components == 3)
+      for (int n = 0; n < m.NumNodes(); ++n) {
+        const double d = (Eigen::Vector3d(&ua->values[3 * n]) - Eigen::Vector3d(&ub->values[3 * n])).norm();
+        for (size_t r = 0; r < out.size(); ++r)
+          if (on_surface[static_cast<size_t>(n) * out.size() + r]) out[r].envelope = std::max(out[r].envelope, d);
+      }
+    auto cell = [&](const char* name, double RegionDifference::*member) {
+      const fem::io::Field *fa_ = va.CellField(name), *fb_ = vb.CellField(name);
+      if (!fa_ || !fb_ || fa_->components != 1 || fb_->components != 1) return;
+      for (int e = 0; e < m.NumElements(); ++e) {
+        RegionDifference& d = out[m.element_region[e]];
+        d.*member = std::max(d.*member, std::abs(fa_->values[e] - fb_->values[e]));
+      }
+    };
+    cell("fiber_stretch", &RegionDifference::stretch);
+    cell("fiber_stress_passive", &RegionDifference::passive);
+    cell("von_mises", &RegionDifference::von_mises);
+    for (RegionDifference& d : out) ++d.times;
+  }
+  return out;
+}
+
 void CompareSection(Page& p, const TrialOutput& a, const TrialOutput& b) {
   const std::string na = fs::path(a.dir).filename().string(), nb = fs::path(b.dir).filename().string();
   p.Section("compare", "Differences to " + nb,
@@ -498,6 +562,27 @@ void CompareSection(Page& p, const TrialOutput& a, const TrialOutput& b) {
   emg::PlotOptions o = Options("MTU stretch: this run minus " + nb, "stretch difference [-]", 1280, 380);
   p.Figure("plot-compare-stretch", emg::SvgLinePlot(diff, o));
   p.Raw(s.str());
+  int frames = 0;
+  const std::vector<RegionDifference> rd = CompareFields(a, b, &frames);
+  if (frames == 0) {
+    p.Note("No field output (VTU) at a common time: no envelope or stress differences.");
+    return;
+  }
+  std::ostringstream t;
+  t << "<p>Over the " << frames << " field outputs (VTU) at common times, per region: the largest distance between "
+       "corresponding nodes of the model's outer surface (the region's envelope; an upper bound of the "
+       "surface-to-surface distance), and the largest element differences in fibre stretch, passive fibre "
+       "stress and von Mises stress of the isotropic matrix (the study, propulsion: &lt; 0.3 mm, &lt; 3e-3, "
+       "&lt; 1 kPa, &lt; 15 kPa).</p>\n"
+    << "<table id=\"compare-fields\"><tr><th>region</th><th>max envelope distance [mm]</th>"
+       "<th>max |fibre stretch difference|</th><th>max |passive fibre stress difference| [kPa]</th>"
+       "<th>max |von Mises difference| [kPa]</th></tr>\n";
+  for (const RegionDifference& d : rd)
+    t << "<tr data-region=\"" << Esc(d.region) << "\"><td>" << Esc(d.region) << "</td><td>" << Num(d.envelope)
+      << "</td><td>" << Num(d.stretch) << "</td><td>" << Num(1e3 * d.passive) << "</td><td>"
+      << Num(1e3 * d.von_mises) << "</td></tr>\n";
+  t << "</table>\n";
+  p.Raw(t.str());
 }
 
 // The element field to colour the snapshots by, and its name.

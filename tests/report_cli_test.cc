@@ -210,6 +210,8 @@ TEST(ReportCli, FeRunAgainstItsPassiveTwinRendersWithSnapshots) {
   cosim::report::test::WriteSyntheticTrial(active, c);
   c.line_offset = 0.3;
   c.stretch_offset = 0.001;
+  c.displacement_offset = 0.25;
+  c.stress_offset = 0.0005;
   cosim::report::test::WriteSyntheticTrial(d / "passive", c);
   const std::string out = d / "page/index.html";
   ASSERT_EQ(Shell(kExe + " trial report " + active + " --compare " + (d / "passive") + " --out " + out + " > " +
@@ -231,6 +233,13 @@ TEST(ReportCli, FeRunAgainstItsPassiveTwinRendersWithSnapshots) {
         << key;
   // The passive twin's lines are 0.3 mm away everywhere.
   EXPECT_NE(html.find("<td>9</td><td>0.3</td><td>0.3</td>"), std::string::npos);
+  // Its surface 0.25 mm away, the same fibre stretch, passive stress 0.5 kPa and von Mises 1 kPa
+  // off, in both regions, over the 5 field outputs (steps 0, 2, 4, 6, 8).
+  EXPECT_NE(html.find("Over the 5 field outputs"), std::string::npos);
+  for (const char* r : {"supraspinatus_belly", "supraspinatus_tendon"})
+    EXPECT_NE(html.find("<tr data-region=\"" + std::string(r) + "\"><td>" + r + "</td><td>0.25</td><td>0</td><td>0.5</td><td>1</td></tr>"),
+              std::string::npos)
+        << r << "\n" << html.substr(html.find("compare-fields"), 800);
   CheckInChromium(d, out, 4);
 }
 
