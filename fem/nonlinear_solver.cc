@@ -366,15 +366,22 @@ StepReport NonlinearSolver::Solve(const StepLoads& loads, const TimeIntegrator& 
       if (constrained[i]) du(i) = impose ? du_c(i) : 0.0;  // exact, no round-off
     if (it == 0) energy0 = std::abs(FreeDot(du, rhs));  // includes the prescribed increment
 
-    // Line search (not on iteration 0, whose prescribed part must be taken whole).
+    // Line search (not on iteration 0, whose prescribed part must be taken whole; if that
+    // iterate inverts an element, only its free part is cut back).
     const double s0 = FreeDot(du, R);
     double eta = 1.0;
     Eigen::VectorXd u_trial;
     for (int ls = 0;; ++ls) {
-      u_trial = u + eta * du;
+      if (it == 0 && eta < 1.0) {
+        u_trial = u + eta * du;
+        for (int i = 0; i < ndof; ++i)
+          if (constrained[i]) u_trial(i) = u(i) + du(i);
+      } else {
+        u_trial = u + eta * du;
+      }
       as = assemble(u_trial, ls == 0, !qn_);
       if (!as.ok) {
-        if (it > 0 && opt_.line_search && ls < 6) {
+        if (opt_.line_search && ls < 6) {
           eta *= 0.5;
           continue;
         }
