@@ -60,6 +60,9 @@ o = ['<?xml version="1.0" encoding="ISO-8859-1"?>',
      % (n, etype, len(nodes), len(elems), etype),
      '<febio_spec version="4.0">', '  <Module type="solid"/>', '  <Control>',
      '    <analysis>STATIC</analysis>', '    <time_steps>10</time_steps>', '    <step_size>0.1</step_size>',
+     # FEBio 4.11 refuses a Control without its solver ("needs to have property solver");
+     # the solid solver with its defaults (BFGS, dtol 1e-3, etol 1e-2, rtol 0).
+     '    <solver type="solid"/>',
      '  </Control>', '  <Material>',
      '    <material id="1" name="rubber" type="Mooney-Rivlin">',
      '      <density>1e-9</density>', '      <c1>0.5</c1>', '      <c2>0</c2>', '      <k>1000</k>',
