@@ -120,19 +120,23 @@ class FebParser {
       for (const XMLElement* e = c->FirstChildElement(); e; e = e->NextSiblingElement()) {
         const std::string n = e->Name();
         if (n == "interpolate") {
+          // FEBio's enum (FECore/FELoadCurve.cpp), case-insensitive, or its number.
           const std::string v = Lower(x_.Text(e));
-          if (v == "linear") lc.interpolation = LoadCurve::Interpolation::kLinear;
-          else if (v == "step") {
-            lc.interpolation = LoadCurve::Interpolation::kStep;
-            Warn(e, "STEP interpolation: cosim holds the value of the previous point until the next");
-          } else if (v == "smooth") {
-            lc.interpolation = LoadCurve::Interpolation::kSmooth;
-            Warn(e, "SMOOTH interpolation: cosim uses a monotone cubic Hermite curve, which can "
-                    "differ from FEBio's smooth curve between the points");
-          } else x_.Fail(e, "interpolate '" + v + "' is not LINEAR, STEP or SMOOTH");
+          if (v == "linear" || v == "0") lc.interpolation = LoadCurve::Interpolation::kLinear;
+          else if (v == "step" || v == "1") lc.interpolation = LoadCurve::Interpolation::kFebioStep;
+          else if (v == "smooth" || v == "2") lc.interpolation = LoadCurve::Interpolation::kFebioSmooth;
+          else if (v == "smooth step" || v == "smooth-step" || v == "6")
+            lc.interpolation = LoadCurve::Interpolation::kFebioSmoothStep;
+          else
+            x_.Fail(e, "interpolate '" + v + "' is not supported (LINEAR, STEP, SMOOTH, SMOOTH STEP; "
+                       "the spline forms CUBIC SPLINE, CONTROL POINTS, APPROXIMATION, C2-SMOOTH are not)");
         } else if (n == "extend") {
           const std::string v = Lower(x_.Text(e));
-          if (v != "constant") x_.Fail(e, "extend '" + v + "' is not supported (CONSTANT only)");
+          if (v == "constant" || v == "0") lc.extend = LoadCurve::Extend::kConstant;
+          else if (v == "extrapolate" || v == "1") lc.extend = LoadCurve::Extend::kExtrapolate;
+          else if (v == "repeat" || v == "2") lc.extend = LoadCurve::Extend::kRepeat;
+          else if (v == "repeat offset" || v == "3") lc.extend = LoadCurve::Extend::kRepeatOffset;
+          else x_.Fail(e, "extend '" + v + "' is not CONSTANT, EXTRAPOLATE, REPEAT or REPEAT OFFSET");
         } else if (n == "points") {
           for (const XMLElement* pt = e->FirstChildElement(); pt; pt = pt->NextSiblingElement()) {
             const std::string pn = pt->Name();

@@ -284,6 +284,52 @@ TEST(FebReaderErrorTest, CoupledNeoHookeanIsMappedWithAWarning) {
   EXPECT_TRUE(warned);
 }
 
+// <LoadData>: FEBio's interpolate / extend names (any case) and numbers map to
+// the curve forms of fem/load_curve.h; the values are those of
+// fem/load_curve_test.cc's hand-worked cases.
+std::string WithCurve(const std::string& interpolate, const std::string& extend) {
+  return Sub(kSmall, "</febio_spec>",
+             "<LoadData><load_controller id=\"1\" type=\"loadcurve\"><interpolate>" + interpolate +
+                 "</interpolate><extend>" + extend + "</extend>\n<points><pt>0,0</pt><pt>1,2</pt>"
+                 "<pt>3,3</pt></points></load_controller></LoadData>\n</febio_spec>");
+}
+
+TEST(FebReaderTest, LoadCurveInterpolationAndExtendModes) {
+  using I = LoadCurve::Interpolation;
+  using E = LoadCurve::Extend;
+  struct Case { std::string interpolate, extend; I i; E e; double t, v; };
+  const Case cases[] = {
+      {"LINEAR", "EXTRAPOLATE", I::kLinear, E::kExtrapolate, 5.0, 4.0},
+      {"linear", "REPEAT", I::kLinear, E::kRepeat, 7.5, 2.25},
+      {"LINEAR", "REPEAT OFFSET", I::kLinear, E::kRepeatOffset, -4.0, -3.5},
+      {"0", "3", I::kLinear, E::kRepeatOffset, 3000.5, 3001.0},
+      {"STEP", "CONSTANT", I::kFebioStep, E::kConstant, 0.5, 2.0},  // the next point's value
+      {"step", "1", I::kFebioStep, E::kExtrapolate, 9.0, 3.0},
+      // One quadratic through (0,0) (1,2) (3,3): -t^2/2 + 5t/2, above the data at its top.
+      {"SMOOTH", "CONSTANT", I::kFebioSmooth, E::kConstant, 2.5, 3.125},
+      {"2", "2", I::kFebioSmooth, E::kRepeat, 5.5, 3.125},
+      {"SMOOTH STEP", "constant", I::kFebioSmoothStep, E::kConstant, 0.5, 1.0},
+  };
+  for (const Case& c : cases) {
+    const Problem p = ParseFeb(WithCurve(c.interpolate, c.extend), "lc.feb");
+    ASSERT_EQ(p.model.curves.size(), 1u);
+    const LoadCurve& lc = p.model.curves[0];
+    EXPECT_EQ(lc.interpolation, c.i) << c.interpolate;
+    EXPECT_EQ(lc.extend, c.e) << c.extend;
+    EXPECT_NEAR(lc(c.t), c.v, 1e-12) << c.interpolate << " " << c.extend << " t = " << c.t;
+    for (const std::string& w : p.warnings) EXPECT_EQ(w.find("interpolation"), std::string::npos) << w;
+  }
+}
+
+TEST(FebReaderErrorTest, UnsupportedCurveFormsNameTheLine) {
+  const std::string e = FebError(WithCurve("CUBIC SPLINE", "CONSTANT"));
+  EXPECT_NE(e.find("bad.feb:11:"), std::string::npos) << e;
+  EXPECT_NE(e.find("interpolate 'cubic spline' is not supported"), std::string::npos) << e;
+  const std::string e2 = FebError(WithCurve("LINEAR", "MIRROR"));
+  EXPECT_NE(e2.find("bad.feb:11:"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("extend 'mirror'"), std::string::npos) << e2;
+}
+
 TEST(FebReaderTest, UncoupledMixtureMapsPartsFiberAndBulkModulus) {
   const std::string mix =
       "type=\"uncoupled solid mixture\"><k>50</k>"
