@@ -1,10 +1,12 @@
 #include "fem/material.h"
 
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <variant>
 
 #include <Eigen/LU>
 
@@ -163,6 +165,18 @@ Fictitious YeohFictitious(const Yeoh& p, const PointKinematics& k) {
   return IsotropicFictitious(e, k.Cbar);
 }
 
+Fictitious VerondaWestmannFictitious(const VerondaWestmann& p, const PointKinematics& k) {
+  const double I1 = k.Cbar.trace();
+  const double I2 = 0.5 * (I1 * I1 - (k.Cbar * k.Cbar).trace());
+  const double x = p.c2 * (I1 - 3);
+  InvariantEnergy e;
+  e.W = p.c1 * std::expm1(x) - 0.5 * p.c1 * p.c2 * (I2 - 3);
+  e.W1 = p.c1 * p.c2 * std::exp(x);
+  e.W11 = p.c2 * e.W1;
+  e.W2 = -0.5 * p.c1 * p.c2;
+  return IsotropicFictitious(e, k.Cbar);
+}
+
 // Unit fiber direction or zero.
 Vec3 UnitFiber(const Vec3& a0) {
   const double n = a0.norm();
@@ -191,6 +205,97 @@ Fictitious HgoFictitious(const HgoFiber& p, const PointKinematics& k, const Vec3
   f.W = 0.5 * p.k1 * E * E * phi;
   f.Sbar = 2 * p.k1 * E * ex * A0;
   f.CCbar = 4 * p.k1 * ex * (1 + 2 * x) * Outer(A0, A0);
+  return f;
+}
+
+// exp(-x) Ei(x) for x > 0 (Ei: exponential integral), finite for every x:
+// beyond x = 700, where Ei overflows, its asymptotic series (1/x) sum k!/x^k,
+// whose terms fall below 1e-17 of the sum long before they would grow.
+double ScaledEi(double x) {
+  if (x < 700) return std::expint(x) * std::exp(-x);
+  double term = 1 / x, sum = term;
+  for (int k = 1; k < 40 && term > 1e-17 * sum; ++k) {
+    term *= k / x;
+    sum += term;
+  }
+  return sum;
+}
+
+// Gauss-Legendre nodes / weights on [-1, 1] (Newton on P_16).
+struct GaussLegendre16 {
+  double x[16], w[16];
+  GaussLegendre16() {
+    constexpr int n = 16;
+    for (int i = 0; i < n; ++i) {
+      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = z;
+        for (int j = 2; j <= n; ++j) {
+          const double p2 = ((2 * j - 1) * z * p1 - (j - 1) * p0) / j;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = n * (z * p1 - p0) / (z * z - 1);
+        const double dz = p1 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[i] = z;
+      w[i] = 2 / ((1 - z * z) * dp * dp);
+    }
+  }
+};
+
+// Toe energy of the exp-linear fiber without its factor c3:
+//   integral_1^lam expm1(c4 (s - 1))/s ds = exp(-c4) (Ei(c4 lam) - Ei(c4)) - ln lam.
+// For c4 (lam - 1) <= 1 the closed form cancels (every term ~1/c4, the sum
+// ~c4 (lam - 1)^2 / 2), so there it is integrated by 16-point Gauss-Legendre
+// (the integrand is smooth there); above, the closed form with ScaledEi:
+// exp(-c4) Ei(c4 lam) = exp(c4 (lam - 1)) ScaledEi(c4 lam). Measured against a
+// 40-digit quadrature for c4 in [0.01, 400], lam in [1 + 1e-8, 3]: relative
+// error below 1e-14 in both branches.
+double ExpLinearToe(double c4, double lam) {
+  const double d = lam - 1;
+  if (!(d > 0)) return 0;
+  if (c4 * d <= 1) {
+    static const GaussLegendre16 gl;
+    double sum = 0;
+    for (int i = 0; i < 16; ++i) {
+      const double s = 1 + 0.5 * d * (gl.x[i] + 1);
+      sum += gl.w[i] * std::expm1(c4 * (s - 1)) / s;
+    }
+    return 0.5 * d * sum;
+  }
+  return std::exp(c4 * d) * ScaledEi(c4 * lam) - ScaledEi(c4) - std::log(lam);
+}
+
+// Exp-linear fiber as a function of I4_bar = lbar^2: with sn = lbar W'(lbar)
+// and cn = lbar sn' - 2 sn (FEBio's names),
+//   W4 = sn / (2 I4),  W44 = cn / (4 I4^2),  Sbar = 2 W4 A0,  CCbar = 4 W44 A0 (x) A0.
+Fictitious ExpLinearFictitious(const ExpLinearFiber& p, const PointKinematics& k, const Vec3& a0_in) {
+  const Vec3 a0 = UnitFiber(a0_in);
+  if (a0.squaredNorm() == 0) return {};
+  const double I4 = a0.dot(k.Cbar * a0);
+  if (!(I4 >= 1)) return {};  // tension only; FEBio evaluates from lbar >= 1 on
+  const double lam = std::sqrt(I4), lm = p.lam_max;
+  const double c3 = p.c3 == 0 ? p.c5 / p.c4 * std::exp(-p.c4 * (lm - 1)) : p.c3;
+  double sn, cn, W;
+  if (lam < lm) {
+    const double em1 = std::expm1(p.c4 * (lam - 1));
+    sn = c3 * em1;
+    cn = c3 * (p.c4 * lam * (em1 + 1) - 2 * em1);
+    W = c3 * ExpLinearToe(p.c4, lam);
+  } else {
+    const double c6 = c3 * std::expm1(p.c4 * (lm - 1)) - p.c5 * lm;
+    sn = p.c5 * lam + c6;
+    cn = -p.c5 * lam - 2 * c6;
+    W = c3 * ExpLinearToe(p.c4, lm) + p.c5 * (lam - lm) + c6 * std::log(lam / lm);
+  }
+  const Mat3 A0 = a0 * a0.transpose();
+  Fictitious f;
+  f.W = W;
+  f.Sbar = sn / I4 * A0;
+  f.CCbar = cn / (I4 * I4) * Outer(A0, A0);
   return f;
 }
 
@@ -224,8 +329,10 @@ IsochoricResponse EvaluateActive(const ActiveFiber& p, const PointKinematics& k,
 }
 
 const char* PartName(const IsochoricPart& part) {
-  static constexpr const char* kNames[] = {"NeoHookean", "MooneyRivlin", "Yeoh",
-                                           "Ogden",      "HgoFiber",     "ActiveFiber"};
+  static constexpr const char* kNames[] = {"NeoHookean",      "MooneyRivlin",  "Yeoh",
+                                           "Ogden",           "HgoFiber",      "ActiveFiber",
+                                           "VerondaWestmann", "ExpLinearFiber"};
+  static_assert(sizeof(kNames) / sizeof(kNames[0]) == std::variant_size_v<IsochoricPart>);
   return kNames[part.index()];
 }
 
@@ -266,7 +373,14 @@ void AccumulatePart(const IsochoricPart& part, const PointKinematics& k,
         else if constexpr (std::is_same_v<T, Ogden>) add_fict(internal::OgdenFictitious(p, k.Cbar));
         else if constexpr (std::is_same_v<T, HgoFiber>) {
           if (in.a0.squaredNorm() > 0) add_fict(HgoFictitious(p, k, in.a0));
-        } else add_direct(EvaluateActive(p, k, in));
+        } else if constexpr (std::is_same_v<T, VerondaWestmann>) {
+          add_fict(VerondaWestmannFictitious(p, k));
+        } else if constexpr (std::is_same_v<T, ExpLinearFiber>) {
+          if (in.a0.squaredNorm() > 0) add_fict(ExpLinearFictitious(p, k, in.a0));
+        } else {
+          static_assert(std::is_same_v<T, ActiveFiber>);
+          add_direct(EvaluateActive(p, k, in));
+        }
       },
       part);
 }
@@ -284,7 +398,8 @@ IsochoricResponse Finish(const PointKinematics& k, const Fictitious& fict,
 }  // namespace
 
 PartKind KindOf(const IsochoricPart& part) {
-  if (std::holds_alternative<HgoFiber>(part)) return PartKind::kPassiveFiber;
+  if (std::holds_alternative<HgoFiber>(part) || std::holds_alternative<ExpLinearFiber>(part))
+    return PartKind::kPassiveFiber;
   if (std::holds_alternative<ActiveFiber>(part)) return PartKind::kActiveFiber;
   return PartKind::kIsotropic;
 }
@@ -359,6 +474,14 @@ void ValidateMaterial(const Material& m) {
     } else if (const auto* p = std::get_if<HgoFiber>(&part)) {
       if (!std::isfinite(p->k1) || p->k1 < 0) fail(i, "k1", p->k1);
       finite(i, "k2", p->k2);
+    } else if (const auto* p = std::get_if<VerondaWestmann>(&part)) {
+      if (!std::isfinite(p->c1) || !(p->c1 > 0)) fail(i, "c1", p->c1);
+      if (!std::isfinite(p->c2) || !(p->c2 > 0)) fail(i, "c2", p->c2);
+    } else if (const auto* p = std::get_if<ExpLinearFiber>(&part)) {
+      if (!std::isfinite(p->c3) || p->c3 < 0) fail(i, "c3", p->c3);
+      if (!std::isfinite(p->c4) || p->c4 < 0 || (p->c3 == 0 && p->c4 == 0)) fail(i, "c4 (> 0 when c3 = 0)", p->c4);
+      if (!std::isfinite(p->c5) || p->c5 < 0) fail(i, "c5", p->c5);
+      if (!std::isfinite(p->lam_max) || p->lam_max < 1) fail(i, "lam_max", p->lam_max);
     } else if (const auto* p = std::get_if<ActiveFiber>(&part)) {
       try {
         p->law.Validate();
@@ -387,7 +510,8 @@ double InitialShearModulus(const IsochoricPart& part) {
           double s = 0;
           for (size_t i = 0; i < p.mu.size() && i < p.alpha.size(); ++i) s += p.mu[i] * p.alpha[i];
           return 0.5 * s;
-        } else return 0.0;  // fibers
+        } else if constexpr (std::is_same_v<T, VerondaWestmann>) return p.c1 * p.c2;
+        else return 0.0;  // fibers
       },
       part);
 }

@@ -119,6 +119,34 @@ struct HgoFiber {
   double k2 = 0.0;
 };
 
+// Veronda-Westmann (FEBio "Veronda-Westmann", uncoupled):
+//   W = c1 (exp(c2 (I1_bar - 3)) - 1) - c1 c2/2 (I2_bar - 3).
+// c1 [MPa], c2 [-] (FEBio requires both > 0); mu0 = c1 c2.
+struct VerondaWestmann {
+  double c1 = 0.0;
+  double c2 = 0.0;
+};
+
+// Exponential-linear fiber family: the fiber law of FEBio's "trans iso
+// Mooney-Rivlin" (FEFiberExpLinearUC), a function of the deviatoric fiber
+// stretch lbar = sqrt(I4_bar), with the fiber stress sn = lbar dW/dlbar:
+//   sn = c3 (exp(c4 (lbar - 1)) - 1)        1 <= lbar < lam_max (toe, crimped fibers)
+//   sn = c5 lbar + c6                       lbar >= lam_max     (straightened fibers)
+//   c6 = c3 (exp(c4 (lam_max - 1)) - 1) - c5 lam_max   (sn continuous at lam_max),
+//   W = c3 [exp(-c4) (Ei(c4 lbar) - Ei(c4)) - ln lbar]          (toe; Ei: exponential integral)
+//   W = W(lam_max) + c5 (lbar - lam_max) + c6 ln(lbar / lam_max) (linear part),
+// and no contribution for lbar < 1 (tension only). c3 = 0 means, as in FEBio,
+// c3 = c5/c4 exp(-c4 (lam_max - 1)), which makes sn C1 at lam_max. The
+// tangent is included from lbar = 1 on (FEBio's lbar >= 1), so it jumps there
+// and, unless C1, at lam_max. c3, c5 [MPa]; c4, lam_max [-]; c3, c4, c5 >= 0,
+// lam_max >= 1. Uses MaterialPointInput::a0 (normalised here). mu0 = 0.
+struct ExpLinearFiber {
+  double c3 = 0.0;
+  double c4 = 0.0;
+  double c5 = 0.0;
+  double lam_max = 1.0;
+};
+
 // Active fiber stress (no energy: contributes S and CC, W = 0), along the
 // current fiber a = F a0 / lambda with the FULL fiber stretch
 // lambda = |F a0| = sqrt(a0 . C a0) (the physical sarcomere stretch; J ~ 1 in
@@ -157,13 +185,13 @@ struct Volumetric {
   double d2U(double J) const;   // d2U/dJ2 [MPa]
 };
 
-using IsochoricPart =
-    std::variant<NeoHookean, MooneyRivlin, Yeoh, Ogden, HgoFiber, ActiveFiber>;
+using IsochoricPart = std::variant<NeoHookean, MooneyRivlin, Yeoh, Ogden, HgoFiber, ActiveFiber,
+                                   VerondaWestmann, ExpLinearFiber>;
 
 // Classification of parts, for stress outputs split by constituent.
 enum class PartKind {
-  kIsotropic,     // NeoHookean, MooneyRivlin, Yeoh, Ogden (the isotropic matrix)
-  kPassiveFiber,  // HgoFiber
+  kIsotropic,     // NeoHookean, MooneyRivlin, Yeoh, Ogden, VerondaWestmann (the isotropic matrix)
+  kPassiveFiber,  // HgoFiber, ExpLinearFiber
   kActiveFiber,   // ActiveFiber
 };
 PartKind KindOf(const IsochoricPart& part);
@@ -194,7 +222,8 @@ IsochoricResponse EvaluateIsochoric(const Material& m, const MaterialPointInput&
                                     PartSelection selection);
 
 // Checks every parameter of `m` (finite values; Ogden sizes and nonzero
-// exponents; HGO k1 >= 0; GwmActive::Validate; K >= 0; density >= 0; a
+// exponents; HGO k1 >= 0; Veronda-Westmann c1, c2 > 0; exp-linear fiber
+// c3, c4, c5 >= 0, lam_max >= 1, c4 > 0 when c3 = 0; GwmActive::Validate; K >= 0; density >= 0; a
 // positive initial shear modulus when there are isotropic parts). Throws
 // std::invalid_argument naming the material, the part index, the field and
 // the value. Evaluate does not call it (cost); model builders should.
@@ -203,7 +232,7 @@ void ValidateMaterial(const Material& m);
 // Initial shear modulus mu0 of the isochoric parts [MPa] (for penalty scaling,
 // bulk-modulus choices, time step estimates).
 // Per part: NH mu; MR 2 (c1 + c2); Yeoh 2 C10; Ogden 1/2 sum mu_i alpha_i;
-// fibers (passive and active) 0.
+// Veronda-Westmann c1 c2; fibers (passive and active) 0.
 double InitialShearModulus(const Material& m);
 double InitialShearModulus(const IsochoricPart& part);
 

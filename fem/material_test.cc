@@ -96,6 +96,18 @@ std::vector<MaterialCase> AllCases() {
     m.parts.push_back(HgoFiber{0.17763, -0.16091});
     c.push_back({"NeoHookeanPlusHgo", m, a0});
   }
+  c.push_back({"VerondaWestmann", One("vw", VerondaWestmann{0.1, 2.0})});
+  // FEBio "trans iso Mooney-Rivlin" fibers: a toe with a kink at lam_max, the
+  // C1 form (c3 = 0), and FEBio's ligament constants (c4 = 116: the Ei branch
+  // of the energy and a stiff linear part).
+  c.push_back({"ExpLinearFiber", One("el", ExpLinearFiber{0.02, 15.0, 3.0, 1.12}), a0});
+  c.push_back({"ExpLinearFiberC1", One("el", ExpLinearFiber{0.0, 20.0, 2.0, 1.1}), a0});
+  c.push_back({"ExpLinearFiberLigament", One("el", ExpLinearFiber{0.0139, 116.22, 535.039, 1.046}), a0});
+  {
+    Material m = One("timr", MooneyRivlin{0.1, 0.02});
+    m.parts.push_back(ExpLinearFiber{0.02, 15.0, 3.0, 1.12});
+    c.push_back({"TransIsoMooneyRivlin", m, a0});
+  }
   c.push_back({"MusclePresetPassive", MusclePreset(0.3), a0, 0.0});
   c.push_back({"MusclePresetActive", MusclePreset(0.3), a0, 0.7, false, false});
   c.push_back({"TendonPreset", TendonPreset(), a0});
@@ -535,14 +547,16 @@ TEST(OgdenTest, ExactAtEqualAndNearlyEqualStretches) {
   ExpectRel(s1(0, 0) - 0.5 * (s1(1, 1) + s1(2, 2)), ref, 1e-8, "nearly equal");
 }
 
-// Transversely isotropic: matrix + HGO fiber along the loading direction.
-void CheckFiberClosedForms(const HgoFiber& f, double mu) {
-  Material m = One("nh+hgo", NeoHookean{mu});
+// Transversely isotropic: matrix + a fiber family along the loading
+// direction, w4(I4) = dW/dI4 of the fiber in closed form.
+template <class W4>
+void CheckFiberClosedForms(const IsochoricPart& f, W4 w4, double mu) {
+  Material m = One("nh+fiber", NeoHookean{mu});
   m.parts.push_back(f);
   const Vec3 e1 = Vec3::UnitX(), e2 = Vec3::UnitY();
   for (double l : kStretches) {
     const Mat3 su = IsoCauchy(m, Uniaxial(l), e1);
-    const double fiber = 2 * HgoW4(f, l * l) * l * l;
+    const double fiber = 2 * w4(l * l) * l * l;
     ExpectRel(su(0, 0) - su(1, 1), mu * (l * l - 1 / l) + fiber, kClosedFormTol,
               "uniaxial l=" + std::to_string(l));
     const Mat3 se = IsoCauchy(m, Equibiaxial(l), e1);
@@ -557,14 +571,18 @@ void CheckFiberClosedForms(const HgoFiber& f, double mu) {
   }
   for (double g : kShears) {
     const Mat3 ss = IsoCauchy(m, Shear(g), e2);
-    const double w4 = HgoW4(f, 1 + g * g);
-    ExpectRel(ss(0, 1), mu * g + 2 * w4 * g, kClosedFormTol, "shear12");
-    ExpectRel(ss(0, 0) - ss(2, 2), mu * g * g + 2 * w4 * g * g, kClosedFormTol, "shear11");
-    ExpectRel(ss(1, 1) - ss(2, 2), 2 * w4, kClosedFormTol, "shear22");
+    const double w4g = w4(1 + g * g);
+    ExpectRel(ss(0, 1), mu * g + 2 * w4g * g, kClosedFormTol, "shear12");
+    ExpectRel(ss(0, 0) - ss(2, 2), mu * g * g + 2 * w4g * g * g, kClosedFormTol, "shear11");
+    ExpectRel(ss(1, 1) - ss(2, 2), 2 * w4g, kClosedFormTol, "shear22");
     // Fiber along e1 is not stretched by this shear (F e1 = e1): matrix only.
     const Mat3 s1 = IsoCauchy(m, Shear(g), e1);
     ExpectRel(s1(0, 1), mu * g, kClosedFormTol, "shear12, unstretched fiber");
   }
+}
+
+void CheckFiberClosedForms(const HgoFiber& f, double mu) {
+  CheckFiberClosedForms(f, [&](double i4) { return HgoW4(f, i4); }, mu);
 }
 
 TEST(HgoFiberTest, IncompressibleClosedFormsStudySofteningK2) {
@@ -575,6 +593,119 @@ TEST(HgoFiberTest, IncompressibleClosedFormsZeroK2) {
 }
 TEST(HgoFiberTest, IncompressibleClosedFormsStiffeningK2) {
   CheckFiberClosedForms(HgoFiber{0.05, 2.0}, 0.05);
+}
+
+// ---------------------------------------------------------------------------
+// FEBio's Veronda-Westmann and trans iso Mooney-Rivlin (exp-linear fiber)
+
+// W1 = c1 c2 exp(c2 (I1 - 3)), W2 = -c1 c2 / 2 in the closed forms above.
+TEST(VerondaWestmannTest, IncompressibleClosedForms) {
+  const double c1 = 0.1, c2 = 2.0;
+  auto w1 = [&](double I1) { return c1 * c2 * std::exp(c2 * (I1 - 3)); };
+  const double w2 = -0.5 * c1 * c2;
+  CheckIsotropicClosedForms(
+      One("vw", VerondaWestmann{c1, c2}),
+      [&](double l) { return 2 * (l * l - 1 / l) * (w1(l * l + 2 / l) + w2 / l); },
+      [&](double l) {
+        return 2 * (l * l - std::pow(l, -4)) * (w1(2 * l * l + std::pow(l, -4)) + l * l * w2);
+      },
+      [&](double g) {
+        const double W1 = w1(3 + g * g);
+        return Vec3(2 * g * (W1 + w2), 2 * W1 * g * g, -2 * w2 * g * g);
+      });
+  EXPECT_DOUBLE_EQ(InitialShearModulus(One("vw", VerondaWestmann{c1, c2})), c1 * c2);
+}
+
+// FEBio's fiber stress sn(lbar) = lbar dW/dlbar of FEFiberExpLinearUC, written
+// out independently of the implementation; dW/dI4 = sn / (2 I4).
+double ExpLinearSn(const ExpLinearFiber& f, double lam) {
+  if (lam < 1) return 0;
+  const double c3 = f.c3 == 0 ? f.c5 / f.c4 * std::exp(-f.c4 * (f.lam_max - 1)) : f.c3;
+  if (lam < f.lam_max) return c3 * (std::exp(f.c4 * (lam - 1)) - 1);
+  return f.c5 * lam + c3 * (std::exp(f.c4 * (f.lam_max - 1)) - 1) - f.c5 * f.lam_max;
+}
+
+TEST(ExpLinearFiberTest, IncompressibleClosedForms) {
+  // The stretches 0.6 ... 1.9 and shears cover the slack, toe and linear parts.
+  for (const ExpLinearFiber& f : {ExpLinearFiber{0.02, 15.0, 3.0, 1.12}, ExpLinearFiber{0.0, 20.0, 2.0, 1.1},
+                                  ExpLinearFiber{0.0139, 116.22, 535.039, 1.046}}) {
+    CheckFiberClosedForms(f, [&](double i4) { return ExpLinearSn(f, std::sqrt(i4)) / (2 * i4); }, 0.05);
+  }
+}
+
+// FEBio writes the trans iso Mooney-Rivlin Cauchy stress spatially
+// (FETransIsoMooneyRivlin::DevStress): with Bbar = J^-2/3 F F^T,
+//   sigma = 2/J dev[(c1 + c2 I1bar) Bbar - c2 Bbar^2] + dev(sn(lbar)/J a (x) a),
+// a = F a0 / |F a0|, lbar = J^-1/3 |F a0|. cosim's material-form S pushed
+// forward must equal it at compressible (J != 1) deformations too.
+TEST(ExpLinearFiberTest, TransIsoMooneyRivlinEqualsFebiosSpatialStress) {
+  const double c1 = 0.1, c2 = 0.02;
+  const ExpLinearFiber f{0.02, 15.0, 3.0, 1.12};
+  Material m = One("timr", MooneyRivlin{c1, c2});
+  m.parts.push_back(f);
+  std::mt19937 rng(4321);
+  std::uniform_real_distribution<double> u(0.8, 1.3);
+  const Vec3 a0 = CaseFiber();
+  auto dev = [](const Mat3& A) { return Mat3(A - A.trace() / 3 * Mat3::Identity()); };
+  int toe = 0, linear = 0;
+  for (int s = 0; s < 40; ++s) {
+    const Mat3 F = RandomRotation(rng) * Vec3(u(rng), u(rng), u(rng)).asDiagonal() * RandomRotation(rng);
+    const double J = F.determinant();
+    const Mat3 Bb = std::pow(J, -2.0 / 3.0) * F * F.transpose();
+    const double I1 = Bb.trace();
+    const Vec3 fa = F * a0;
+    const double lbar = fa.norm() / std::cbrt(J);
+    const Vec3 a = fa.normalized();
+    const Mat3 ref = 2 / J * dev((c1 + c2 * I1) * Bb - c2 * Bb * Bb) +
+                     dev(ExpLinearSn(f, lbar) / J * a * a.transpose());
+    const Mat3 sigma = IsoCauchy(m, F, a0);
+    EXPECT_LT(RelErr(sigma, ref), 1e-13) << "F =\n" << F << "\nlbar = " << lbar;
+    toe += lbar > 1 && lbar < f.lam_max;
+    linear += lbar >= f.lam_max;
+  }
+  EXPECT_GE(toe, 3);
+  EXPECT_GE(linear, 3);
+}
+
+// The toe energy c3 [exp(-c4) (Ei(c4 lbar) - Ei(c4)) - ln lbar] (FEBio's
+// DevFiberStrainEnergyDensity) is integrated by Gauss-Legendre where that
+// form cancels (c4 (lbar - 1) <= 1): both agree where the form is still
+// accurate, the energy is continuous at lam_max, and it stays finite where
+// Ei(c4 lbar) alone would overflow (c4 lbar > 710).
+TEST(ExpLinearFiberTest, EnergyMatchesFebiosClosedFormAndStaysFinite) {
+  auto W = [](const ExpLinearFiber& f, double lbar) {
+    MaterialPointInput in;
+    in.F = Uniaxial(lbar);  // J = 1: lbar is the fiber stretch along e1
+    in.a0 = Vec3::UnitX();
+    return Evaluate(f, in).W;
+  };
+  const ExpLinearFiber f{0.02, 10.0, 3.0, 1.5};
+  for (double lbar : {1.02, 1.05, 1.099, 1.1, 1.101, 1.2, 1.45}) {
+    const double closed = f.c3 * (std::exp(-f.c4) * (std::expint(f.c4 * lbar) - std::expint(f.c4)) - std::log(lbar));
+    // The closed form itself loses ~log10(1/(c4 (lbar - 1))^2) digits to cancellation.
+    EXPECT_NEAR(W(f, lbar), closed, 1e-13 * f.c3 / f.c4) << lbar;
+  }
+  // Across lam_max the energy is continuous with slope sn / lbar from both sides.
+  const double h = 1e-6, slope = ExpLinearSn(f, 1.5) / 1.5;
+  EXPECT_NEAR((W(f, 1.5 + h) - W(f, 1.5)) / h, slope, 1e-5 * slope);
+  EXPECT_NEAR((W(f, 1.5) - W(f, 1.5 - h)) / h, slope, 1e-5 * slope);
+  // Small strain: W ~ c3 c4 (lbar - 1)^2 / 2 (1 + O(lbar - 1)).
+  const double d = 1e-5;
+  EXPECT_NEAR(W(f, 1 + d), 0.5 * f.c3 * f.c4 * d * d, 1e-4 * 0.5 * f.c3 * f.c4 * d * d);
+  // c4 = 800: exp(-c4) Ei(c4 lbar) is finite (1.3e10 at lbar = 1.03), Ei alone is not.
+  const ExpLinearFiber stiff{1e-3, 800.0, 50.0, 1.05};
+  const double ws = W(stiff, 1.03);
+  EXPECT_TRUE(std::isfinite(ws));
+  EXPECT_GT(ws, 0);
+  // Against the toe integral by the trapezoidal rule on a fine grid.
+  double trap = 0;
+  const int n = 200000;
+  for (int i = 0; i <= n; ++i) {
+    const double s = 1 + 0.03 * i / n;
+    trap += (i == 0 || i == n ? 0.5 : 1.0) * std::expm1(800.0 * (s - 1)) / s;
+  }
+  trap *= 0.03 / n * stiff.c3;
+  EXPECT_NEAR(ws, trap, 1e-8 * trap);
 }
 
 TEST(HgoFiberTest, SmallK2LimitIsQuadratic) {
@@ -805,6 +936,11 @@ TEST(MaterialInputTest, BadInputThrowsWithAMessage) {
   act_in.a0 = Vec3::UnitX();
   act_in.activation = std::nan("");
   EXPECT_THROW(EvaluateIsochoric(MusclePreset(), act_in), std::domain_error);
+  for (const ExpLinearFiber& e : {ExpLinearFiber{-1, 1, 1, 1.1}, ExpLinearFiber{0, 0, 1, 1.1},
+                                  ExpLinearFiber{1, 1, 1, 0.9}}) {
+    EXPECT_THROW(ValidateMaterial(One("el", e)), std::invalid_argument);
+  }
+  EXPECT_THROW(ValidateMaterial(One("vw", VerondaWestmann{0.1, 0.0})), std::invalid_argument);
   // Overflowing stiffening fiber: an exception, never inf / NaN.
   in.F = Uniaxial(6.0);
   in.a0 = Vec3::UnitX();

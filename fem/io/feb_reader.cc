@@ -228,6 +228,13 @@ class FebParser {
     return {std::sin(ph) * std::cos(th), std::sin(ph) * std::sin(th), std::cos(ph)};
   }
 
+  void SetFiber(FebMaterial& fm, const XMLElement* m, const Eigen::Vector3d& a) {
+    if (fm.has_fiber && (a - fm.fiber).norm() > 1e-9)
+      x_.Fail(m, "two different fiber directions in one material are not supported");
+    fm.has_fiber = true;
+    fm.fiber = a;
+  }
+
   // Adds the parts of an (uncoupled) FEBio material `m` of `type` to `fm`.
   void AddParts(FebMaterial& fm, const XMLElement* m, const std::string& type, bool top) {
     Material& mat = fm.material;
@@ -261,6 +268,30 @@ class FebParser {
       mat.parts.push_back(NeoHookean{P(p, "G", 0.0)});
       Volumetric(mat, p, m, top);
       if (top) mat.density = P(p, "density", 1.0);
+    } else if (type == "Veronda-Westmann") {
+      // FEBio FEVerondaWestmann: W = c1 (exp(c2 (I1bar - 3)) - 1) - c1 c2/2 (I2bar - 3) + U(J).
+      const auto p = Params(m, {"c1", "c2", "k", "density", "pressure_model"});
+      mat.parts.push_back(VerondaWestmann{P(p, "c1", 0.0), P(p, "c2", 0.0)});
+      Volumetric(mat, p, m, top);
+      if (top) mat.density = P(p, "density", 1.0);
+    } else if (type == "trans iso Mooney-Rivlin") {
+      // FEBio FETransIsoMooneyRivlin: Mooney-Rivlin c1, c2 + the exp-linear fiber
+      // (FEFiberExpLinearUC) c3, c4, c5, lam_max along <fiber> + U(J).
+      const auto p = Params(m, {"c1", "c2", "c3", "c4", "c5", "lam_max", "fiber", "active_contraction",
+                                "k", "density", "pressure_model"});
+      if (const auto ac = p.find("active_contraction"); ac != p.end())
+        x_.Fail(ac->second, "the active_contraction of a trans iso Mooney-Rivlin is not supported: FEBio "
+                            "scales its stress (not the calcium) by ascl, evaluates it at the deviatoric "
+                            "stretch and does not project it (FEActiveFiberContraction), so cosim's "
+                            "active_fiber does not represent it; use the cosim XML active_fiber");
+      if (!p.count("fiber"))
+        x_.Fail(m, "trans iso Mooney-Rivlin needs a <fiber> (FEBio 4 requires it)");
+      const double c1 = P(p, "c1", 0.0), c2 = P(p, "c2", 0.0);
+      if (c1 != 0 || c2 != 0) mat.parts.push_back(MooneyRivlin{c1, c2});
+      SetFiber(fm, m, FiberOf(m, p));
+      mat.parts.push_back(ExpLinearFiber{P(p, "c3", 0.0), P(p, "c4", 0.0), P(p, "c5", 0.0), P(p, "lam_max", 1.0)});
+      Volumetric(mat, p, m, top);
+      if (top) mat.density = P(p, "density", 1.0);
     } else if (type == "neo-Hookean" && top) {
       const auto p = Params(m, {"E", "v", "density"});
       const double E = P(p, "E", 0.0), v = P(p, "v", 0.0);
@@ -277,11 +308,7 @@ class FebParser {
       if (P(p, "beta", 2.0) != 2.0)
         x_.Fail(m, "fiber-exp-pow-uncoupled with beta != 2 is not supported (HGO form needs 2)");
       if (P(p, "k", 0.0) != 0.0) Volumetric(mat, p, m, false);
-      const Eigen::Vector3d a = FiberOf(m, p);
-      if (fm.has_fiber && (a - fm.fiber).norm() > 1e-9)
-        x_.Fail(m, "two different fiber directions in one material are not supported");
-      fm.has_fiber = true;
-      fm.fiber = a;
+      SetFiber(fm, m, FiberOf(m, p));
       // FEBio W = ksi/(alpha beta) (exp(alpha (In - 1)^beta) - 1), In > 1; beta = 2.
       mat.parts.push_back(HgoFiber{P(p, "ksi", 0.0), P(p, "alpha", 0.0)});
     } else if (type == "uncoupled solid mixture" && top) {
@@ -306,10 +333,10 @@ class FebParser {
       if (mixture_k > 0) mat.volumetric.K = mixture_k;
     } else {
       x_.Fail(m, "material type '" + type + "' is not supported" +
-                     (top ? " (supported: Mooney-Rivlin, Ogden, incomp neo-Hookean, neo-Hookean "
-                            "(approximated), uncoupled solid mixture)"
+                     (top ? " (supported: Mooney-Rivlin, Ogden, incomp neo-Hookean, Veronda-Westmann, "
+                            "trans iso Mooney-Rivlin, neo-Hookean (approximated), uncoupled solid mixture)"
                           : " inside a mixture (supported: Mooney-Rivlin, Ogden, incomp "
-                            "neo-Hookean, fiber-exp-pow-uncoupled)"));
+                            "neo-Hookean, Veronda-Westmann, trans iso Mooney-Rivlin, fiber-exp-pow-uncoupled)"));
     }
   }
 

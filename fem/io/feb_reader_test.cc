@@ -6,6 +6,7 @@
 #include "fem/io/feb_reader.h"
 
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -197,6 +198,85 @@ TEST(FebReaderTest, OgdenFebioParametersGiveFebioUniaxialStress) {
   EXPECT_NEAR(sigma, sigma_incomp, 2e-3 * sigma_incomp);
 }
 
+// A homogeneous uniaxial stretch l along x of the unit cube (symmetry planes
+// xmin, ymin, zmin; xmax prescribed in 4 steps) of the uncoupled FEBio
+// material `mat` (K/2 (ln J)^2). F = diag(l, t, t), J = l t^2,
+// Bbar = J^-2/3 diag(l^2, t^2, t^2) =: diag(b1, b2, b2), I1 = b1 + 2 b2. FEBio's
+// spatial deviatoric stress (FEUncoupledMaterial: T = (W1 + W2 I1) Bbar - W2 Bbar^2,
+// sigma = 2/J dev T; fiber along x: dev(sn(lbar)/J e1 (x) e1), lbar = J^-1/3 l)
+// gives sigma11 - sigma22 =
+//   D(t) = 2/J [(W1 + W2 I1)(b1 - b2) - W2 (b1^2 - b2^2)] + sn(lbar)/J,
+// the traction-free sides sigma22 = 0 fix p = K ln J / J = D/3, and sigma11 = D.
+// Returns the cosim solution's sigma11 (reaction / current area) and lateral
+// stretch, and checks both against that closed form solved by bisection in t.
+void ExpectUniaxialFebMatchesClosedForm(const std::string& mat, const std::function<double(double)>& w1,
+                                        double w2, const std::function<double(double)>& sn, double K,
+                                        double l) {
+  Mesh mesh = MakeBox(1, 1, 1, 1, 1, 1);
+  mesh.facet_sets.clear();
+  std::ostringstream disp;
+  disp.precision(17);
+  disp << l - 1;
+  const std::string bc =
+      "<bc node_set=\"ns_xmin\" type=\"zero displacement\"><x_dof>1</x_dof><y_dof>0</y_dof><z_dof>0</z_dof></bc>"
+      "<bc node_set=\"ns_ymin\" type=\"zero displacement\"><x_dof>0</x_dof><y_dof>1</y_dof><z_dof>0</z_dof></bc>"
+      "<bc node_set=\"ns_zmin\" type=\"zero displacement\"><x_dof>0</x_dof><y_dof>0</y_dof><z_dof>1</z_dof></bc>"
+      "<bc node_set=\"ns_xmax\" type=\"prescribed displacement\"><dof>x</dof><value lc=\"1\">" + disp.str() +
+      "</value><relative>0</relative></bc>";
+  const Problem p = ParseFeb(WriteFeb(mesh, mat, bc, "", 4, 0.25), "uniaxial.feb");
+  Solver solver(p.model, p.options);
+  State s = State::Zero(p.model);
+  ASSERT_TRUE(solver.Run(&s).completed);
+  int corner = -1;
+  for (int n = 0; n < mesh.NumNodes(); ++n)
+    if ((mesh.nodes[n] - Eigen::Vector3d(1, 1, 1)).norm() < 1e-12) corner = n;
+  ASSERT_GE(corner, 0);
+  EXPECT_NEAR(s.u(3 * corner), l - 1, 1e-12);
+  const double t = 1 + s.u(3 * corner + 1);
+  const double sigma = solver.ReactionOn("ns_xmax", s).force.x() / (t * t);
+
+  auto D = [&](double tt) {
+    const double J = l * tt * tt, j23 = std::pow(J, -2.0 / 3.0);
+    const double b1 = j23 * l * l, b2 = j23 * tt * tt, I1 = b1 + 2 * b2;
+    return 2 / J * ((w1(I1) + w2 * I1) * (b1 - b2) - w2 * (b1 * b1 - b2 * b2)) + sn(l / std::cbrt(J)) / J;
+  };
+  auto g = [&](double tt) { const double J = l * tt * tt; return K * std::log(J) / J - D(tt) / 3; };
+  double a = 0.5, b = 1.0;
+  ASSERT_NE(g(a) < 0, g(b) < 0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (a + b);
+    if ((g(a) < 0) == (g(mid) < 0)) a = mid;
+    else b = mid;
+  }
+  const double t_exact = 0.5 * (a + b);
+  EXPECT_NEAR(t, t_exact, 1e-9);
+  EXPECT_NEAR(sigma, D(t_exact), 1e-8 * D(t_exact));
+}
+
+TEST(FebReaderTest, VerondaWestmannUniaxialMatchesFebiosClosedForm) {
+  const double c1 = 0.1, c2 = 2.0, K = 100;
+  const std::string mat =
+      "<material id=\"1\" name=\"mat\" type=\"Veronda-Westmann\"><c1>0.1</c1><c2>2</c2><k>100</k></material>";
+  ExpectUniaxialFebMatchesClosedForm(mat, [&](double I1) { return c1 * c2 * std::exp(c2 * (I1 - 3)); },
+                                     -0.5 * c1 * c2, [](double) { return 0.0; }, K, 1.3);
+}
+
+// Stretch 1.3 along the fiber: through the toe (lbar < lam_max = 1.12) into
+// the linear part. sn as FEBio's FEFiberExpLinearUC::DevFiberStress.
+TEST(FebReaderTest, TransIsoMooneyRivlinUniaxialAlongTheFiberMatchesFebiosClosedForm) {
+  const double c1 = 0.1, c2 = 0.02, c3 = 0.02, c4 = 15, c5 = 3, lm = 1.12, K = 100;
+  const std::string mat =
+      "<material id=\"1\" name=\"mat\" type=\"trans iso Mooney-Rivlin\"><c1>0.1</c1><c2>0.02</c2>"
+      "<c3>0.02</c3><c4>15</c4><c5>3</c5><lam_max>1.12</lam_max><fiber type=\"vector\">2,0,0</fiber>"
+      "<k>100</k></material>";
+  auto sn = [&](double lam) {
+    if (lam < 1) return 0.0;
+    if (lam < lm) return c3 * (std::exp(c4 * (lam - 1)) - 1);
+    return c5 * lam + c3 * (std::exp(c4 * (lm - 1)) - 1) - c5 * lm;
+  };
+  ExpectUniaxialFebMatchesClosedForm(mat, [&](double) { return c1; }, c2, sn, K, 1.3);
+}
+
 // ----------------------------------------------------------------- errors
 
 std::string FebError(const std::string& text) {
@@ -328,6 +408,37 @@ TEST(FebReaderErrorTest, UnsupportedCurveFormsNameTheLine) {
   const std::string e2 = FebError(WithCurve("LINEAR", "MIRROR"));
   EXPECT_NE(e2.find("bad.feb:11:"), std::string::npos) << e2;
   EXPECT_NE(e2.find("extend 'mirror'"), std::string::npos) << e2;
+}
+
+TEST(FebReaderErrorTest, TransIsoMooneyRivlinActiveContractionAndMissingFiberNameTheLine) {
+  const std::string timr =
+      "type=\"trans iso Mooney-Rivlin\"><c1>1</c1><c3>0.1</c3><c4>10</c4><c5>5</c5><lam_max>1.1</lam_max>"
+      "<fiber type=\"vector\">1,0,0</fiber><k>10</k>\n<active_contraction type=\"active_contraction\">"
+      "<ascl lc=\"1\">1</ascl><Tmax>1</Tmax></active_contraction>";
+  const std::string t = Sub(kSmall, "type=\"Mooney-Rivlin\"><c1>1</c1><k>10</k>", timr);
+  const std::string e = FebError(t);
+  EXPECT_NE(e.find("bad.feb:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("active_contraction of a trans iso Mooney-Rivlin is not supported"), std::string::npos) << e;
+  const std::string no_ac = Sub(t, "\n<active_contraction type=\"active_contraction\"><ascl lc=\"1\">1</ascl>"
+                                   "<Tmax>1</Tmax></active_contraction>", "");
+  EXPECT_EQ(FebError(no_ac), "");
+  const std::string e2 = FebError(Sub(no_ac, "<fiber type=\"vector\">1,0,0</fiber>", ""));
+  EXPECT_NE(e2.find("bad.feb:2:"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("needs a <fiber>"), std::string::npos) << e2;
+  const std::string e3 = FebError(Sub(no_ac, "<c4>10</c4>", "<c4>-1</c4>"));
+  EXPECT_NE(e3.find("bad.feb:2:"), std::string::npos) << e3;
+  EXPECT_NE(e3.find("c4"), std::string::npos) << e3;
+  const Problem p = ParseFeb(Sub(no_ac, "<fiber type=\"vector\">1,0,0</fiber>", "<fiber>0,0,3</fiber>"), "timr.feb");
+  const Material& m = p.model.materials[0];
+  ASSERT_EQ(m.parts.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::get<MooneyRivlin>(m.parts[0]).c1, 1.0);
+  EXPECT_DOUBLE_EQ(std::get<ExpLinearFiber>(m.parts[1]).c5, 5.0);
+  EXPECT_DOUBLE_EQ(std::get<ExpLinearFiber>(m.parts[1]).lam_max, 1.1);
+  EXPECT_NEAR((p.model.mesh.element_fiber.at(0) - Eigen::Vector3d::UnitZ()).norm(), 0, 1e-15);
+  const std::string e4 = FebError(Sub(kSmall, "type=\"Mooney-Rivlin\"><c1>1</c1>",
+                                      "type=\"Veronda-Westmann\"><c1>1</c1><c2>0</c2>"));
+  EXPECT_NE(e4.find("bad.feb:2:"), std::string::npos) << e4;
+  EXPECT_NE(e4.find("c2 = 0 is invalid"), std::string::npos) << e4;
 }
 
 TEST(FebReaderTest, UncoupledMixtureMapsPartsFiberAndBulkModulus) {
