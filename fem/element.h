@@ -9,6 +9,10 @@
 // For Tet10 this is the P2/P0 element, free of volumetric locking. For Tet4
 // (one point, Theta = J) it is the plain displacement element, which LOCKS for
 // nearly incompressible materials; it is kept for compressible use and tests.
+// Coupled laws (CoupledNeoHookean, StVenantKirchhoff in fem/material.h) return
+// their full S at each quadrature point; a material of them has K = 0, so the
+// mean-dilatation terms vanish and the element is the plain displacement
+// element (Tet4 one point, Tet10 StiffnessRule), as FEBio's for coupled laws.
 //
 // Internal force  f_a = int F S_iso G_a dV + p dv/dx_a,
 //   dv/dx_a = int J g_a dV,  G_a = dN_a/dX,  g_a = F^-T G_a = dN_a/dx.

@@ -49,11 +49,7 @@ ElementOutput RunElement(const Fixture& f, const std::vector<Eigen::Vector3d>& u
   return out;
 }
 
-class ElementFdTest : public ::testing::TestWithParam<std::tuple<ElementType, double>> {};
-
-TEST_P(ElementFdTest, InternalForceIsEnergyGradient) {
-  const auto [type, K] = GetParam();
-  const Fixture f = MakeElement(type, K, 7);
+void ExpectForceIsEnergyGradient(const Fixture& f) {
   const ElementOutput base = RunElement(f, f.u, false);
   const double h = 1e-6;
   for (size_t a = 0; a < f.u.size(); ++a)
@@ -67,9 +63,7 @@ TEST_P(ElementFdTest, InternalForceIsEnergyGradient) {
     }
 }
 
-TEST_P(ElementFdTest, TangentIsInternalForceDerivative) {
-  const auto [type, K] = GetParam();
-  const Fixture f = MakeElement(type, K, 11);
+void ExpectTangentIsForceDerivative(const Fixture& f) {
   const ElementOutput base = RunElement(f, f.u, true);
   const double h = 1e-6;
   const int nd = 3 * static_cast<int>(f.u.size());
@@ -86,9 +80,42 @@ TEST_P(ElementFdTest, TangentIsInternalForceDerivative) {
   EXPECT_LT((Eigen::MatrixXd(base.K) - Eigen::MatrixXd(base.K).transpose()).norm(), 1e-9 * fd.norm());
 }
 
+class ElementFdTest : public ::testing::TestWithParam<std::tuple<ElementType, double>> {};
+
+TEST_P(ElementFdTest, InternalForceIsEnergyGradient) {
+  const auto [type, K] = GetParam();
+  ExpectForceIsEnergyGradient(MakeElement(type, K, 7));
+}
+
+TEST_P(ElementFdTest, TangentIsInternalForceDerivative) {
+  const auto [type, K] = GetParam();
+  ExpectTangentIsForceDerivative(MakeElement(type, K, 11));
+}
+
 INSTANTIATE_TEST_SUITE_P(Tet4AndTet10, ElementFdTest,
                          ::testing::Combine(::testing::Values(ElementType::kTet4, ElementType::kTet10),
                                             ::testing::Values(5.0, 5000.0)));
+
+// The coupled laws (FEBio neo-Hookean, isotropic elastic) with K = 0: the
+// plain displacement element, each quadrature point at its own F.
+class CoupledElementFdTest : public ::testing::TestWithParam<std::tuple<ElementType, bool>> {
+ protected:
+  static Fixture Make(unsigned seed) {
+    const auto [type, svk] = GetParam();
+    Fixture f = MakeElement(type, 0.0, seed);
+    const Lame l = LameFromYoungPoisson(1.0, 0.45);
+    if (svk) f.mat.parts = {StVenantKirchhoff{l.mu, l.lambda}};
+    else f.mat.parts = {CoupledNeoHookean{l.mu, l.lambda}};
+    return f;
+  }
+};
+
+TEST_P(CoupledElementFdTest, InternalForceIsEnergyGradient) { ExpectForceIsEnergyGradient(Make(7)); }
+TEST_P(CoupledElementFdTest, TangentIsInternalForceDerivative) { ExpectTangentIsForceDerivative(Make(11)); }
+
+INSTANTIATE_TEST_SUITE_P(Tet4AndTet10, CoupledElementFdTest,
+                         ::testing::Combine(::testing::Values(ElementType::kTet4, ElementType::kTet10),
+                                            ::testing::Bool()));
 
 TEST(ElementTest, RigidRotationGivesNoForce) {
   for (ElementType type : {ElementType::kTet4, ElementType::kTet10}) {

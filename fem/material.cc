@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <variant>
 
 #include <Eigen/LU>
@@ -177,6 +178,28 @@ Fictitious VerondaWestmannFictitious(const VerondaWestmann& p, const PointKinema
   return IsotropicFictitious(e, k.Cbar);
 }
 
+// FEBio "neo-Hookean", on the full C (see material.h).
+IsochoricResponse EvaluateCoupledNeoHookean(const CoupledNeoHookean& p, const PointKinematics& k) {
+  const double lnJ = std::log(k.J);
+  IsochoricResponse r;
+  r.W = p.mu * (0.5 * (k.C.trace() - 3) - lnJ) + 0.5 * p.lambda * lnJ * lnJ;
+  r.S = p.mu * (Mat3::Identity() - k.Ci) + p.lambda * lnJ * k.Ci;
+  r.CC = p.lambda * Outer(k.Ci, k.Ci) + 2 * (p.mu - p.lambda * lnJ) * internal::SymOdot(k.Ci, k.Ci);
+  return r;
+}
+
+// St Venant-Kirchhoff (FEBio "isotropic elastic"), on the full C.
+IsochoricResponse EvaluateStVenantKirchhoff(const StVenantKirchhoff& p, const PointKinematics& k) {
+  const Mat3 I = Mat3::Identity();
+  const Mat3 E = 0.5 * (k.C - I);
+  const double trE = E.trace();
+  IsochoricResponse r;
+  r.W = 0.5 * p.lambda * trE * trE + p.mu * (E.array() * E.array()).sum();
+  r.S = p.lambda * trE * I + 2 * p.mu * E;
+  r.CC = p.lambda * Outer(I, I) + 2 * p.mu * internal::SymOdot(I, I);
+  return r;
+}
+
 // Unit fiber direction or zero.
 Vec3 UnitFiber(const Vec3& a0) {
   const double n = a0.norm();
@@ -331,7 +354,8 @@ IsochoricResponse EvaluateActive(const ActiveFiber& p, const PointKinematics& k,
 const char* PartName(const IsochoricPart& part) {
   static constexpr const char* kNames[] = {"NeoHookean",      "MooneyRivlin",  "Yeoh",
                                            "Ogden",           "HgoFiber",      "ActiveFiber",
-                                           "VerondaWestmann", "ExpLinearFiber"};
+                                           "VerondaWestmann", "ExpLinearFiber",
+                                           "CoupledNeoHookean", "StVenantKirchhoff"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == std::variant_size_v<IsochoricPart>);
   return kNames[part.index()];
 }
@@ -377,6 +401,10 @@ void AccumulatePart(const IsochoricPart& part, const PointKinematics& k,
           add_fict(VerondaWestmannFictitious(p, k));
         } else if constexpr (std::is_same_v<T, ExpLinearFiber>) {
           if (in.a0.squaredNorm() > 0) add_fict(ExpLinearFictitious(p, k, in.a0));
+        } else if constexpr (std::is_same_v<T, CoupledNeoHookean>) {
+          add_direct(EvaluateCoupledNeoHookean(p, k));
+        } else if constexpr (std::is_same_v<T, StVenantKirchhoff>) {
+          add_direct(EvaluateStVenantKirchhoff(p, k));
         } else {
           static_assert(std::is_same_v<T, ActiveFiber>);
           add_direct(EvaluateActive(p, k, in));
@@ -396,6 +424,24 @@ IsochoricResponse Finish(const PointKinematics& k, const Fictitious& fict,
 }
 
 }  // namespace
+
+bool IsCoupled(const IsochoricPart& part) {
+  return std::holds_alternative<CoupledNeoHookean>(part) || std::holds_alternative<StVenantKirchhoff>(part);
+}
+
+bool HasCoupledParts(const Material& m) {
+  for (const IsochoricPart& p : m.parts)
+    if (IsCoupled(p)) return true;
+  return false;
+}
+
+Lame LameFromYoungPoisson(double E, double v) {
+  if (!std::isfinite(E) || !(E > 0) || !std::isfinite(v) || !(v > -1 && v < 0.5))
+    throw std::invalid_argument("fem/material.cc: Young's modulus E = " + std::to_string(E) +
+                                " and Poisson's ratio v = " + std::to_string(v) +
+                                " need E > 0 and -1 < v < 0.5");
+  return {0.5 * E / (1 + v), v * E / ((1 + v) * (1 - 2 * v))};
+}
 
 PartKind KindOf(const IsochoricPart& part) {
   if (std::holds_alternative<HgoFiber>(part) || std::holds_alternative<ExpLinearFiber>(part))
@@ -482,6 +528,15 @@ void ValidateMaterial(const Material& m) {
       if (!std::isfinite(p->c4) || p->c4 < 0 || (p->c3 == 0 && p->c4 == 0)) fail(i, "c4 (> 0 when c3 = 0)", p->c4);
       if (!std::isfinite(p->c5) || p->c5 < 0) fail(i, "c5", p->c5);
       if (!std::isfinite(p->lam_max) || p->lam_max < 1) fail(i, "lam_max", p->lam_max);
+    } else if (IsCoupled(part)) {
+      const auto [mu, lambda] = std::visit(
+          [](const auto& q) -> std::pair<double, double> {
+            if constexpr (requires { q.lambda; }) return {q.mu, q.lambda};
+            else return {0.0, 0.0};
+          },
+          part);
+      if (!std::isfinite(mu) || !(mu > 0)) fail(i, "mu", mu);
+      if (!std::isfinite(lambda) || !(lambda + 2 * mu / 3 > 0)) fail(i, "lambda (bulk modulus lambda + 2 mu/3 > 0)", lambda);
     } else if (const auto* p = std::get_if<ActiveFiber>(&part)) {
       try {
         p->law.Validate();
@@ -511,6 +566,8 @@ double InitialShearModulus(const IsochoricPart& part) {
           for (size_t i = 0; i < p.mu.size() && i < p.alpha.size(); ++i) s += p.mu[i] * p.alpha[i];
           return 0.5 * s;
         } else if constexpr (std::is_same_v<T, VerondaWestmann>) return p.c1 * p.c2;
+        else if constexpr (std::is_same_v<T, CoupledNeoHookean> || std::is_same_v<T, StVenantKirchhoff>)
+          return p.mu;
         else return 0.0;  // fibers
       },
       part);

@@ -147,6 +147,42 @@ struct ExpLinearFiber {
   double lam_max = 1.0;
 };
 
+// ---------------------------------------------------------------------------
+// Coupled laws: energies of the full C = F^T F, without the isochoric /
+// volumetric split. They return their full S = 2 dW/dC and CC = dS/dE (not
+// projected: S : C != 0). A material of coupled parts needs no volumetric law
+// (K = 0): the element's mean-dilatation term then vanishes and it is the
+// plain displacement element, every quadrature point evaluating the law at
+// its own F (fem/element.h). Mixed with uncoupled parts, the energies add.
+
+// FEBio "neo-Hookean" (FENeoHookean), compressible:
+//   W = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2,   I1 = tr C,
+//   S = mu (I - C^-1) + lambda ln J C^-1,
+//   CC = lambda C^-1 (x) C^-1 + 2 (mu - lambda ln J) C^-1 odot C^-1.
+// mu, lambda [MPa] (Lame; from E, v: LameFromYoungPoisson). mu0 = mu.
+struct CoupledNeoHookean {
+  double mu = 0.0;
+  double lambda = 0.0;
+};
+
+// St Venant-Kirchhoff, FEBio "isotropic elastic" (FEIsotropicElastic):
+//   W = lambda/2 (tr E)^2 + mu E : E,  E = (C - I)/2,
+//   S = lambda tr E I + 2 mu E,  CC = lambda I (x) I + 2 mu II (constant).
+// mu, lambda [MPa]. mu0 = mu. Linear in the Green strain: it softens in
+// compression and has no uniaxial state beyond l^2 = 1 + 1/v.
+struct StVenantKirchhoff {
+  double mu = 0.0;
+  double lambda = 0.0;
+};
+
+struct Lame {
+  double mu = 0.0;      // E / (2 (1 + v))
+  double lambda = 0.0;  // v E / ((1 + v) (1 - 2 v))
+};
+// FEBio's conversion (FENeoHookean, FEIsotropicElastic). Throws
+// std::invalid_argument unless E > 0 and -1 < v < 0.5 (FEBio's ranges).
+Lame LameFromYoungPoisson(double E, double v);
+
 // Active fiber stress (no energy: contributes S and CC, W = 0), along the
 // current fiber a = F a0 / lambda with the FULL fiber stretch
 // lambda = |F a0| = sqrt(a0 . C a0) (the physical sarcomere stretch; J ~ 1 in
@@ -185,12 +221,16 @@ struct Volumetric {
   double d2U(double J) const;   // d2U/dJ2 [MPa]
 };
 
+// A part of a material. (The name predates the coupled laws, which are parts
+// too but return their full, unprojected response.)
 using IsochoricPart = std::variant<NeoHookean, MooneyRivlin, Yeoh, Ogden, HgoFiber, ActiveFiber,
-                                   VerondaWestmann, ExpLinearFiber>;
+                                   VerondaWestmann, ExpLinearFiber, CoupledNeoHookean, StVenantKirchhoff>;
+// True for the coupled laws (CoupledNeoHookean, StVenantKirchhoff).
+bool IsCoupled(const IsochoricPart& part);
 
 // Classification of parts, for stress outputs split by constituent.
 enum class PartKind {
-  kIsotropic,     // NeoHookean, MooneyRivlin, Yeoh, Ogden, VerondaWestmann (the isotropic matrix)
+  kIsotropic,     // NeoHookean, MooneyRivlin, Yeoh, Ogden, VerondaWestmann, the coupled laws (the isotropic matrix)
   kPassiveFiber,  // HgoFiber, ExpLinearFiber
   kActiveFiber,   // ActiveFiber
 };
@@ -211,6 +251,7 @@ struct Material {
   Volumetric volumetric;
   double density = 0.0;  // [tonne/mm^3] (water: 1e-9)
 };
+bool HasCoupledParts(const Material& m);
 
 // Isochoric response of one part / of the whole material at a point.
 IsochoricResponse Evaluate(const IsochoricPart& part, const MaterialPointInput& in);
@@ -223,7 +264,8 @@ IsochoricResponse EvaluateIsochoric(const Material& m, const MaterialPointInput&
 
 // Checks every parameter of `m` (finite values; Ogden sizes and nonzero
 // exponents; HGO k1 >= 0; Veronda-Westmann c1, c2 > 0; exp-linear fiber
-// c3, c4, c5 >= 0, lam_max >= 1, c4 > 0 when c3 = 0; GwmActive::Validate; K >= 0; density >= 0; a
+// c3, c4, c5 >= 0, lam_max >= 1, c4 > 0 when c3 = 0; coupled laws mu > 0
+// and lambda + 2 mu / 3 > 0; GwmActive::Validate; K >= 0; density >= 0; a
 // positive initial shear modulus when there are isotropic parts). Throws
 // std::invalid_argument naming the material, the part index, the field and
 // the value. Evaluate does not call it (cost); model builders should.
@@ -232,7 +274,7 @@ void ValidateMaterial(const Material& m);
 // Initial shear modulus mu0 of the isochoric parts [MPa] (for penalty scaling,
 // bulk-modulus choices, time step estimates).
 // Per part: NH mu; MR 2 (c1 + c2); Yeoh 2 C10; Ogden 1/2 sum mu_i alpha_i;
-// Veronda-Westmann c1 c2; fibers (passive and active) 0.
+// Veronda-Westmann c1 c2; coupled laws mu; fibers (passive and active) 0.
 double InitialShearModulus(const Material& m);
 double InitialShearModulus(const IsochoricPart& part);
 

@@ -7,6 +7,7 @@
 // incompressible uniaxial, equibiaxial and simple-shear deformations.
 #include "fem/material.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -63,6 +64,7 @@ struct MaterialCase {
   double activation = 0.0;
   bool has_energy = true;   // false: active stress present (no W)
   bool deviatoric = true;   // S : C = 0 and W(sF) = W(F)
+  double bulk0 = 0.0;       // coupled parts: initial bulk modulus (the tangent at F = I adds bulk0 I (x) I)
 };
 
 std::ostream& operator<<(std::ostream& os, const MaterialCase& c) { return os << c.name; }
@@ -107,6 +109,16 @@ std::vector<MaterialCase> AllCases() {
     Material m = One("timr", MooneyRivlin{0.1, 0.02});
     m.parts.push_back(ExpLinearFiber{0.02, 15.0, 3.0, 1.12});
     c.push_back({"TransIsoMooneyRivlin", m, a0});
+  }
+  // Coupled laws (full C, not projected): FEBio's neo-Hookean and isotropic
+  // elastic, from E = 1, v = 0.3 and a nearly incompressible v = 0.49.
+  for (double v : {0.3, 0.49}) {
+    const Lame l = LameFromYoungPoisson(1.0, v);
+    const std::string tag = v < 0.4 ? "" : "NearlyIncompressible";
+    c.push_back({"CoupledNeoHookean" + tag, One("cnh", CoupledNeoHookean{l.mu, l.lambda}), Vec3::Zero(), 0.0,
+                 true, false, l.lambda + 2 * l.mu / 3});
+    c.push_back({"StVenantKirchhoff" + tag, One("svk", StVenantKirchhoff{l.mu, l.lambda}), Vec3::Zero(), 0.0,
+                 true, false, l.lambda + 2 * l.mu / 3});
   }
   c.push_back({"MusclePresetPassive", MusclePreset(0.3), a0, 0.0});
   c.push_back({"MusclePresetActive", MusclePreset(0.3), a0, 0.7, false, false});
@@ -289,7 +301,7 @@ TEST_P(MaterialConformance, ObjectiveUnderRotation) {
 }
 
 TEST_P(MaterialConformance, IsochoricStressIsDeviatoricAndEnergyScaleInvariant) {
-  if (!GetParam().deviatoric) GTEST_SKIP() << "active stress is not projected (documented)";
+  if (!GetParam().deviatoric) GTEST_SKIP() << "active stress or coupled law: not projected (documented)";
   for (const Mat3& F : Deformations()) {
     const Mat3 C = F.transpose() * F;
     const IsochoricResponse r = At(F);
@@ -317,7 +329,9 @@ TEST_P(MaterialConformance, SmoothThroughEqualStretches) {
   const Material& m = GetParam().material;
   const IsochoricResponse r0 = EvaluateIsochoric(m, in0, PartSelection::kIsotropicMatrix);
   const IsochoricResponse r1 = EvaluateIsochoric(m, in1, PartSelection::kIsotropicMatrix);
-  const double mu = std::max(InitialShearModulus(m), 1e-2);
+  // The perturbation's strain is ~1e-9; a coupled law also feels its volume
+  // change, through its bulk modulus.
+  const double mu = std::max({InitialShearModulus(m), GetParam().bulk0, 1e-2});
   EXPECT_LT((r1.S - r0.S).norm(), 1e-7 * mu);
   if (r0.CC.norm() > 0) {
     EXPECT_LT(RelErr(r1.CC, r0.CC), 1e-7);
@@ -336,7 +350,8 @@ TEST_P(MaterialConformance, SmoothThroughEqualStretches) {
 
 TEST_P(MaterialConformance, SmallStrainTangentIsIsotropicShearPlusFibers) {
   // At the identity the matrix tangent is 2 mu0 (II - 1/3 I (x) I), i.e. the
-  // initial shear modulus reported by InitialShearModulus.
+  // initial shear modulus reported by InitialShearModulus (coupled laws add
+  // their bulk modulus: lambda I (x) I + 2 mu II).
   const Material& m = GetParam().material;
   MaterialPointInput in;
   const IsochoricResponse r = EvaluateIsochoric(m, in, PartSelection::kIsotropicMatrix);
@@ -347,7 +362,8 @@ TEST_P(MaterialConformance, SmallStrainTangentIsIsotropicShearPlusFibers) {
     ref(i, i) = 4.0 / 3.0 * mu0;
     ref(i + 3, i + 3) = mu0;
   }
-  EXPECT_LT((r.CC - ref).norm(), 1e-12 * (mu0 + 1e-300) + 1e-300);
+  ref.topLeftCorner<3, 3>().array() += GetParam().bulk0;
+  EXPECT_LT((r.CC - ref).norm(), 1e-12 * (mu0 + GetParam().bulk0 + 1e-300) + 1e-300);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMaterials, MaterialConformance, ::testing::ValuesIn(AllCases()),
@@ -740,6 +756,105 @@ TEST(HgoFiberTest, NonUnitFiberDirectionIsNormalised) {
   const Mat3 F = Uniaxial(1.2);
   const IsochoricResponse a = Eval(m, F, Vec3(1, 0, 0), 0), b = Eval(m, F, Vec3(3, 0, 0), 0);
   EXPECT_LT(RelErr(b.S, a.S), 1e-15);
+}
+
+// ---------------------------------------------------------------------------
+// Coupled laws: FEBio's neo-Hookean and isotropic elastic (St Venant-Kirchhoff)
+
+// Uniaxial stress, compressible and exact: F = diag(l, t, t), J = l t^2, the
+// lateral stress zero.
+//  neo-Hookean: J sigma = mu (B - I) + lambda ln J I, so sigma22 = 0 is
+//    mu (t^2 - 1) + lambda ln(l t^2) = 0 (solved for t by bisection) and
+//    sigma11 = mu (l^2 - t^2) / J.
+//  St Venant-Kirchhoff: S = lambda tr E I + 2 mu E, E = diag(l^2 - 1, t^2 - 1, t^2 - 1)/2,
+//    S22 = 0 gives t^2 - 1 = -lambda (l^2 - 1) / (2 (lambda + mu)) and
+//    S11 = lambda tr E + mu (l^2 - 1), sigma11 = l^2 S11 / J.
+// Simple shear F = I + g e1 (x) e2 (J = 1): neo-Hookean sigma = mu (B - I):
+//    sigma12 = mu g, sigma11 = mu g^2, sigma22 = sigma33 = 0; SVK: E12 = g/2,
+//    E22 = g^2/2, tr E = g^2/2, sigma = F S F^T.
+double NeoHookeanLateral(const Lame& lm, double l) {
+  auto g = [&](double t) { return lm.mu * (t * t - 1) + lm.lambda * std::log(l * t * t); };
+  double a = 0.2, b = 3.0;
+  EXPECT_NE(g(a) < 0, g(b) < 0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (a + b);
+    if ((g(a) < 0) == (g(mid) < 0)) a = mid;
+    else b = mid;
+  }
+  return 0.5 * (a + b);
+}
+
+TEST(CoupledNeoHookeanTest, UniaxialAndSimpleShearClosedForms) {
+  for (double v : {0.0, 0.3, 0.49}) {
+    const Lame lm = LameFromYoungPoisson(2.0, v);
+    EXPECT_NEAR(lm.mu, 2.0 / (2 * (1 + v)), 1e-15);
+    EXPECT_NEAR(lm.lambda, v * 2.0 / ((1 + v) * (1 - 2 * v)), 1e-13);
+    const Material m = One("cnh", CoupledNeoHookean{lm.mu, lm.lambda});
+    for (double l : kStretches) {
+      const double t = NeoHookeanLateral(lm, l), J = l * t * t;
+      const Mat3 s = IsoCauchy(m, Vec3(l, t, t).asDiagonal());
+      EXPECT_NEAR(s(1, 1), 0, 1e-12 * lm.mu) << "v " << v << " l " << l;
+      EXPECT_NEAR(s(2, 2), 0, 1e-12 * lm.mu);
+      ExpectRel(s(0, 0), lm.mu * (l * l - t * t) / J, kClosedFormTol, "uniaxial l=" + std::to_string(l));
+      // Small strain: the lateral contraction is v (l - 1).
+      if (std::abs(l - 1) < 0.1) EXPECT_NEAR(1 - t, v * (l - 1), 0.5 * std::abs(l - 1) * std::abs(l - 1) + 1e-12);
+    }
+    for (double g : kShears) {
+      const Mat3 s = IsoCauchy(m, Shear(g));
+      ExpectRel(s(0, 1), lm.mu * g, kClosedFormTol, "shear12");
+      ExpectRel(s(0, 0), lm.mu * g * g, kClosedFormTol, "shear11");
+      EXPECT_NEAR(s(1, 1), 0, 1e-13 * lm.mu);
+      EXPECT_NEAR(s(2, 2), 0, 1e-13 * lm.mu);
+    }
+    // FEBio's energy mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2 at a compressible F.
+    const Mat3 F = Vec3(1.2, 0.9, 0.8).asDiagonal();
+    const double lnJ = std::log(F.determinant()), I1 = (F.transpose() * F).trace();
+    EXPECT_NEAR(Eval(m, F, Vec3::Zero(), 0).W, lm.mu * ((I1 - 3) / 2 - lnJ) + lm.lambda * lnJ * lnJ / 2, 1e-14);
+  }
+}
+
+TEST(StVenantKirchhoffTest, UniaxialAndSimpleShearClosedForms) {
+  for (double v : {0.0, 0.3, 0.49}) {
+    const Lame lm = LameFromYoungPoisson(2.0, v);
+    const Material m = One("svk", StVenantKirchhoff{lm.mu, lm.lambda});
+    for (double l : kStretches) {
+      const double t2 = 1 - lm.lambda * (l * l - 1) / (2 * (lm.lambda + lm.mu));  // = 1 - v (l^2 - 1)
+      // SVK's known pathology: the lateral stretch vanishes at l^2 = 1 + 1/v
+      // (l = 1.73 for v = 0.49); the stretches beyond have no uniaxial state.
+      if (t2 < 0.1) continue;
+      const double t = std::sqrt(t2), J = l * t2;
+      const double trE = 0.5 * (l * l - 1) + (t2 - 1);
+      const Mat3 s = IsoCauchy(m, Vec3(l, t, t).asDiagonal());
+      EXPECT_NEAR(s(1, 1), 0, 1e-12 * lm.mu) << "v " << v << " l " << l;
+      ExpectRel(s(0, 0), l * l * (lm.lambda * trE + lm.mu * (l * l - 1)) / J, kClosedFormTol,
+                "uniaxial l=" + std::to_string(l));
+      // SVK's uniaxial nominal stress l S11 = E (l^2 - 1) l / 2: Young's modulus times the Green strain.
+      ExpectRel(l * (lm.lambda * trE + lm.mu * (l * l - 1)), 2.0 * (l * l - 1) / 2 * l, 1e-12, "E * E11");
+    }
+    for (double g : kShears) {
+      // S = lambda g^2/2 I + mu [0 g 0; g g^2 0; 0 0 0], sigma = F S F^T.
+      Mat3 S = lm.lambda * g * g / 2 * Mat3::Identity();
+      S(0, 1) += lm.mu * g;
+      S(1, 0) += lm.mu * g;
+      S(1, 1) += lm.mu * g * g;
+      const Mat3 ref = Shear(g) * S * Shear(g).transpose();
+      EXPECT_LT(RelErr(IsoCauchy(m, Shear(g)), ref), kClosedFormTol) << g;
+    }
+  }
+}
+
+TEST(CoupledLawTest, ValidationAndModuli) {
+  const Lame lm = LameFromYoungPoisson(3.0, 0.25);
+  EXPECT_DOUBLE_EQ(InitialShearModulus(One("c", CoupledNeoHookean{lm.mu, lm.lambda})), lm.mu);
+  EXPECT_DOUBLE_EQ(InitialShearModulus(One("s", StVenantKirchhoff{lm.mu, lm.lambda})), lm.mu);
+  // No volumetric law needed (K = 0); a negative bulk modulus lambda + 2 mu / 3 is refused.
+  EXPECT_NO_THROW(ValidateMaterial(One("c", CoupledNeoHookean{lm.mu, lm.lambda})));
+  EXPECT_THROW(ValidateMaterial(One("c", CoupledNeoHookean{1.0, -1.0})), std::invalid_argument);
+  EXPECT_THROW(ValidateMaterial(One("s", StVenantKirchhoff{0.0, 1.0})), std::invalid_argument);
+  EXPECT_THROW(LameFromYoungPoisson(1.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(LameFromYoungPoisson(-1.0, 0.2), std::invalid_argument);
+  EXPECT_TRUE(IsCoupled(CoupledNeoHookean{}));
+  EXPECT_FALSE(IsCoupled(NeoHookean{}));
 }
 
 // ---------------------------------------------------------------------------

@@ -292,17 +292,20 @@ class FebParser {
       mat.parts.push_back(ExpLinearFiber{P(p, "c3", 0.0), P(p, "c4", 0.0), P(p, "c5", 0.0), P(p, "lam_max", 1.0)});
       Volumetric(mat, p, m, top);
       if (top) mat.density = P(p, "density", 1.0);
-    } else if (type == "neo-Hookean" && top) {
+    } else if ((type == "neo-Hookean" || type == "isotropic elastic") && top) {
+      // FEBio's coupled laws (FENeoHookean, FEIsotropicElastic) on the full F:
+      // no volumetric split (K = 0), so cosim's element is the plain
+      // displacement element, as FEBio's for coupled materials.
       const auto p = Params(m, {"E", "v", "density"});
-      const double E = P(p, "E", 0.0), v = P(p, "v", 0.0);
-      if (!(E > 0) || !(v > -1 && v < 0.5)) x_.Fail(m, "neo-Hookean needs E > 0 and -1 < v < 0.5");
-      mat.parts.push_back(NeoHookean{E / (2 * (1 + v))});
-      mat.volumetric.K = E / (3 * (1 - 2 * v));
-      mat.volumetric.form = Volumetric::Form::kLogSquared;
+      Lame l;
+      try {
+        l = LameFromYoungPoisson(P(p, "E", 0.0), P(p, "v", 0.0));
+      } catch (const std::exception& ex) {
+        x_.Fail(m, type + ": " + ex.what());
+      }
+      if (type == "neo-Hookean") mat.parts.push_back(CoupledNeoHookean{l.mu, l.lambda});
+      else mat.parts.push_back(StVenantKirchhoff{l.mu, l.lambda});
       mat.density = P(p, "density", 1.0);
-      Warn(m, "coupled neo-Hookean mapped to uncoupled neo-Hookean (mu = E/(2(1+v))) + K/2 (ln J)^2 "
-              "(K = E/(3(1-2v))): identical small-strain response, differs at finite strain "
-              "unless v is close to 0.5");
     } else if (type == "fiber-exp-pow-uncoupled" && !top) {
       const auto p = Params(m, {"ksi", "alpha", "beta", "theta", "phi", "fiber", "k"});
       if (P(p, "beta", 2.0) != 2.0)
@@ -334,7 +337,7 @@ class FebParser {
     } else {
       x_.Fail(m, "material type '" + type + "' is not supported" +
                      (top ? " (supported: Mooney-Rivlin, Ogden, incomp neo-Hookean, Veronda-Westmann, "
-                            "trans iso Mooney-Rivlin, neo-Hookean (approximated), uncoupled solid mixture)"
+                            "trans iso Mooney-Rivlin, neo-Hookean, isotropic elastic, uncoupled solid mixture)"
                           : " inside a mixture (supported: Mooney-Rivlin, Ogden, incomp "
                             "neo-Hookean, Veronda-Westmann, trans iso Mooney-Rivlin, fiber-exp-pow-uncoupled)"));
     }
@@ -348,7 +351,7 @@ class FebParser {
       fm.material.name = x_.Str(m, "name", "material" + x_.Str(m, "id", "?"));
       fm.material.density = 1.0;
       AddParts(fm, m, x_.Str(m, "type"), true);
-      if (!(fm.material.volumetric.K > 0))
+      if (!HasCoupledParts(fm.material) && !(fm.material.volumetric.K > 0))
         x_.Fail(m, "material '" + fm.material.name + "' has no bulk modulus k > 0");
       if (fm.material.parts.empty()) x_.Fail(m, "material without an isochoric part");
       try {
@@ -508,7 +511,8 @@ class FebParser {
         if (r < 0) x_.Fail(d, "SolidDomain '" + name + "' names no <Elements> part");
         region_mat[r] = find_mat(d, x_.Str(d, "mat"));
         if (x_.Has(d, "type") || x_.Has(d, "elem_type") || d->FirstChildElement())
-          Warn(d, "domain formulation settings ignored: cosim uses its mean-dilatation element");
+          Warn(d, "domain formulation settings ignored: cosim uses its mean-dilatation element (the plain "
+                  "displacement element for coupled materials)");
       }
     }
     // Only the materials in use, in order.

@@ -277,6 +277,74 @@ TEST(FebReaderTest, TransIsoMooneyRivlinUniaxialAlongTheFiberMatchesFebiosClosed
   ExpectUniaxialFebMatchesClosedForm(mat, [&](double) { return c1; }, c2, sn, K, 1.3);
 }
 
+// Coupled laws, compressible uniaxial stress on the plain displacement element
+// (Tet4 and Tet10), against the closed forms of fem/material_test.cc: the
+// nominal stress (reaction per reference area) is
+//   neo-Hookean: mu (l^2 - t^2) / l,  mu (t^2 - 1) + lambda ln(l t^2) = 0;
+//   isotropic elastic (SVK): E (l^2 - 1)/2 l (Young's modulus times the Green strain, times l),
+//     t^2 = 1 - v (l^2 - 1).
+void ExpectCoupledUniaxial(const std::string& type, bool tet10, double l) {
+  const double E = 2.0, v = 0.3, mu = E / (2 * (1 + v)), lambda = v * E / ((1 + v) * (1 - 2 * v));
+  Mesh mesh = MakeBox(2, 1, 1, 1, 1, 1);
+  if (tet10) mesh = UpgradeToTet10(mesh);
+  mesh.facet_sets.clear();
+  std::ostringstream disp;
+  disp.precision(17);
+  disp << l - 1;
+  const std::string bc =
+      "<bc node_set=\"ns_xmin\" type=\"zero displacement\"><x_dof>1</x_dof><y_dof>0</y_dof><z_dof>0</z_dof></bc>"
+      "<bc node_set=\"ns_ymin\" type=\"zero displacement\"><x_dof>0</x_dof><y_dof>1</y_dof><z_dof>0</z_dof></bc>"
+      "<bc node_set=\"ns_zmin\" type=\"zero displacement\"><x_dof>0</x_dof><y_dof>0</y_dof><z_dof>1</z_dof></bc>"
+      "<bc node_set=\"ns_xmax\" type=\"prescribed displacement\"><dof>x</dof><value lc=\"1\">" + disp.str() +
+      "</value><relative>0</relative></bc>";
+  const std::string mat = "<material id=\"1\" name=\"mat\" type=\"" + type + "\"><E>2</E><v>0.3</v></material>";
+  const Problem p = ParseFeb(WriteFeb(mesh, mat, bc, "", 5, 0.2), "coupled.feb");
+  Solver solver(p.model, p.options);
+  State s = State::Zero(p.model);
+  ASSERT_TRUE(solver.Run(&s).completed) << type;
+  int corner = -1;
+  for (int n = 0; n < mesh.NumNodes(); ++n)
+    if ((mesh.nodes[n] - Eigen::Vector3d(1, 1, 1)).norm() < 1e-12) corner = n;
+  ASSERT_GE(corner, 0);
+  const double t = 1 + s.u(3 * corner + 1);
+  const double nominal = solver.ReactionOn("ns_xmax", s).force.x();  // reference area 1
+  double t_exact, nominal_exact;
+  if (type == "neo-Hookean") {
+    auto g = [&](double tt) { return mu * (tt * tt - 1) + lambda * std::log(l * tt * tt); };
+    double a = 0.3, b = 1.5;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (a + b);
+      if ((g(a) < 0) == (g(mid) < 0)) a = mid;
+      else b = mid;
+    }
+    t_exact = 0.5 * (a + b);
+    nominal_exact = mu * (l * l - t_exact * t_exact) / l;
+  } else {
+    t_exact = std::sqrt(1 - v * (l * l - 1));
+    nominal_exact = E * (l * l - 1) / 2 * l;
+  }
+  EXPECT_NEAR(t, t_exact, 1e-9) << type;
+  EXPECT_NEAR(nominal, nominal_exact, 1e-8 * std::abs(nominal_exact)) << type;
+  // Every node on the exact homogeneous field (no mean-dilatation split to disturb it).
+  double worst = 0;
+  for (int n = 0; n < mesh.NumNodes(); ++n) {
+    const Eigen::Vector3d X = mesh.nodes[n];
+    const Eigen::Vector3d u_exact((l - 1) * X.x(), (t_exact - 1) * X.y(), (t_exact - 1) * X.z());
+    worst = std::max(worst, (s.u.segment<3>(3 * n) - u_exact).norm());
+  }
+  EXPECT_LT(worst, 1e-9) << type;
+}
+
+TEST(FebReaderTest, CoupledNeoHookeanUniaxialMatchesTheClosedForm) {
+  ExpectCoupledUniaxial("neo-Hookean", false, 1.4);
+  ExpectCoupledUniaxial("neo-Hookean", true, 0.7);
+}
+
+TEST(FebReaderTest, IsotropicElasticUniaxialMatchesTheClosedForm) {
+  ExpectCoupledUniaxial("isotropic elastic", false, 1.25);
+  ExpectCoupledUniaxial("isotropic elastic", true, 0.8);
+}
+
 // ----------------------------------------------------------------- errors
 
 std::string FebError(const std::string& text) {
@@ -353,15 +421,26 @@ TEST(FebReaderErrorTest, BadNumbersAndMissingSetsNameTheLine) {
   EXPECT_NE(e3.find("node 9 is not defined"), std::string::npos) << e3;
 }
 
-TEST(FebReaderErrorTest, CoupledNeoHookeanIsMappedWithAWarning) {
+TEST(FebReaderErrorTest, CoupledNeoHookeanAndIsotropicElasticAreExactCoupledLaws) {
   const std::string t = Sub(kSmall, "type=\"Mooney-Rivlin\"><c1>1</c1><k>10</k>",
                             "type=\"neo-Hookean\"><E>3</E><v>0.25</v>");
   const Problem p = ParseFeb(t, "nh.feb");
-  EXPECT_DOUBLE_EQ(std::get<NeoHookean>(p.model.materials[0].parts[0]).mu, 3 / 2.5);
-  EXPECT_DOUBLE_EQ(p.model.materials[0].volumetric.K, 3 / 1.5);
-  bool warned = false;
-  for (const std::string& w : p.warnings) warned |= w.find("coupled neo-Hookean") != std::string::npos;
-  EXPECT_TRUE(warned);
+  const Material& m = p.model.materials[0];
+  ASSERT_EQ(m.parts.size(), 1u);
+  const auto& nh = std::get<CoupledNeoHookean>(m.parts[0]);
+  EXPECT_DOUBLE_EQ(nh.mu, 3 / 2.5);
+  EXPECT_DOUBLE_EQ(nh.lambda, 0.25 * 3 / (1.25 * 0.5));
+  EXPECT_EQ(m.volumetric.K, 0.0);  // no split: the plain displacement element
+  for (const std::string& w : p.warnings) EXPECT_EQ(w.find("neo-Hookean"), std::string::npos) << w;
+  const Problem q = ParseFeb(Sub(t, "neo-Hookean", "isotropic elastic"), "svk.feb");
+  EXPECT_DOUBLE_EQ(std::get<StVenantKirchhoff>(q.model.materials[0].parts[0]).mu, 3 / 2.5);
+  const std::string e = FebError(Sub(t, "<v>0.25</v>", "<v>0.5</v>"));
+  EXPECT_NE(e.find("bad.feb:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("-1 < v < 0.5"), std::string::npos) << e;
+  // Inside an uncoupled mixture a coupled law is an error (as in FEBio).
+  const std::string mix = Sub(kSmall, "type=\"Mooney-Rivlin\"><c1>1</c1><k>10</k>",
+                              "type=\"uncoupled solid mixture\"><solid type=\"neo-Hookean\"><E>1</E><v>0.3</v></solid>");
+  EXPECT_NE(FebError(mix).find("'neo-Hookean' is not supported inside a mixture"), std::string::npos) << FebError(mix);
 }
 
 // <LoadData>: FEBio's interpolate / extend names (any case) and numbers map to
