@@ -820,11 +820,17 @@ class FebParser {
         if (!m.mesh.facet_sets.count(sl.facet_set))
           x_.Fail(e, "attribute 'surface': surface '" + sl.facet_set + "' is not defined");
         if (type == "traction") {
+          // FEBio FETractionLoad: the traction times the area of the current
+          // surface (linear = 0, the default; no stiffness) or of the reference
+          // surface (linear = 1: a dead load, cosim's surface load).
           double scale = 1;
+          bool linear = false;
           Eigen::Vector3d t = Eigen::Vector3d::Zero();
           for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
             const std::string cn = c->Name();
-            if (cn == "scale") {
+            if (cn == "linear") {
+              linear = x_.TextInt(c) != 0;
+            } else if (cn == "scale") {
               scale = x_.TextNum(c);
               sl.curve = CurveRef(c);
             } else if (cn == "traction") {
@@ -836,6 +842,10 @@ class FebParser {
               if (x_.TextInt(c) != 0) x_.Fail(c, "shells are not supported");
             } else x_.Fail(c, "unknown parameter of a traction load");
           }
+          if (!linear)
+            x_.Fail(e, "traction per current area (linear = 0, FEBio's default) is not supported; with "
+                       "<linear>1</linear> the traction acts per reference area (dead load), which cosim "
+                       "supports");
           sl.traction = scale * t;
         } else if (type == "pressure") {
           bool linear = false;
@@ -847,7 +857,9 @@ class FebParser {
             } else if (cn == "linear") {
               linear = x_.TextInt(c) != 0;
             } else if (cn == "symmetric_stiffness") {
-              continue;
+              // Only how FEBio symmetrises the follower pressure's stiffness; a
+              // dead pressure (the only one read) has none.
+              (void)x_.TextInt(c);
             } else if (cn == "shell_bottom") {
               if (x_.TextInt(c) != 0) x_.Fail(c, "shells are not supported");
             } else x_.Fail(c, "unknown parameter of a pressure load");

@@ -103,7 +103,7 @@ void ExpectFebEqualsXml(bool tet10) {
       "<bc node_set=\"ns_xmin\" type=\"zero displacement\"><x_dof>1</x_dof><y_dof>1</y_dof>"
       "<z_dof>1</z_dof></bc>";
   const std::string loads =
-      "<surface_load surface=\"xmax\" type=\"traction\"><scale lc=\"1\">1</scale>"
+      "<surface_load surface=\"xmax\" type=\"traction\"><linear>1</linear><scale lc=\"1\">1</scale>"
       "<traction>0,0.05,0.02</traction></surface_load>"
       "<nodal_load node_set=\"ns_zmax\" type=\"nodal_force\"><value lc=\"1\">0,0,-0.01</value>"
       "</nodal_load>";
@@ -345,6 +345,36 @@ TEST(FebReaderTest, IsotropicElasticUniaxialMatchesTheClosedForm) {
   ExpectCoupledUniaxial("isotropic elastic", true, 0.8);
 }
 
+// <linear>1</linear>: FEBio's traction times the REFERENCE area, so the nominal
+// stress of a uniaxial bar is the traction itself. Coupled neo-Hookean (E = 2,
+// v = 0.3): the solved stretches satisfy mu (l^2 - t^2)/l = traction and
+// mu (t^2 - 1) + lambda ln(l t^2) = 0 (per current area the first would be
+// traction * t^2, 15 % less here).
+TEST(FebReaderTest, LinearTractionIsPerReferenceArea) {
+  const double E = 2.0, v = 0.3, mu = E / (2 * (1 + v)), lambda = v * E / ((1 + v) * (1 - 2 * v)), P = 0.5;
+  Mesh mesh = MakeBox(2, 1, 1, 1, 1, 1);
+  const std::string bc =
+      "<bc node_set=\"ns_xmin\" type=\"zero displacement\"><x_dof>1</x_dof><y_dof>0</y_dof><z_dof>0</z_dof></bc>"
+      "<bc node_set=\"ns_ymin\" type=\"zero displacement\"><x_dof>0</x_dof><y_dof>1</y_dof><z_dof>0</z_dof></bc>"
+      "<bc node_set=\"ns_zmin\" type=\"zero displacement\"><x_dof>0</x_dof><y_dof>0</y_dof><z_dof>1</z_dof></bc>";
+  const std::string loads =
+      "<surface_load surface=\"xmax\" type=\"traction\"><scale lc=\"1\">1</scale><traction>0.5,0,0</traction>"
+      "<linear>1</linear></surface_load>";
+  const std::string mat = "<material id=\"1\" name=\"mat\" type=\"neo-Hookean\"><E>2</E><v>0.3</v></material>";
+  const Problem p = ParseFeb(WriteFeb(mesh, mat, bc, loads, 5, 0.2), "traction.feb");
+  Solver solver(p.model, p.options);
+  State s = State::Zero(p.model);
+  ASSERT_TRUE(solver.Run(&s).completed);
+  int corner = -1;
+  for (int n = 0; n < mesh.NumNodes(); ++n)
+    if ((mesh.nodes[n] - Eigen::Vector3d(1, 1, 1)).norm() < 1e-12) corner = n;
+  ASSERT_GE(corner, 0);
+  const double l = 1 + s.u(3 * corner), t = 1 + s.u(3 * corner + 1);
+  EXPECT_GT(l, 1.2);
+  EXPECT_NEAR(mu * (l * l - t * t) / l, P, 1e-8);
+  EXPECT_NEAR(mu * (t * t - 1) + lambda * std::log(l * t * t), 0, 1e-8);
+}
+
 // ----------------------------------------------------------------- errors
 
 std::string FebError(const std::string& text) {
@@ -407,6 +437,26 @@ TEST(FebReaderErrorTest, FollowerPressureIsAnErrorDeadPressureIsRead) {
   EXPECT_NE(e.find("follower pressure"), std::string::npos) << e;
   const std::string dead = Sub(follower, "<pressure>0.1</pressure>", "<pressure>0.1</pressure><linear>1</linear>");
   EXPECT_EQ(FebError(dead), "");
+}
+
+TEST(FebReaderErrorTest, TractionPerCurrentAreaIsAnErrorLinearTractionIsRead) {
+  const std::string current = Sub(kSmall, "</Boundary>",
+      "</Boundary>\n<Loads><surface_load surface=\"top\" type=\"traction\"><traction>0,0,0.1</traction></surface_load></Loads>");
+  const std::string e = FebError(current);
+  EXPECT_NE(e.find("bad.feb:11:"), std::string::npos) << e;
+  EXPECT_NE(e.find("traction per current area (linear = 0"), std::string::npos) << e;
+  EXPECT_NE(FebError(Sub(current, "</traction>", "</traction><linear>0</linear>")).find("per current area"),
+            std::string::npos);
+  const Problem p = ParseFeb(Sub(current, "</traction>", "</traction><linear>1</linear>"), "t.feb");
+  ASSERT_EQ(p.model.surface_loads.size(), 1u);
+  EXPECT_EQ(p.model.surface_loads[0].traction, Eigen::Vector3d(0, 0, 0.1));
+  // The pressure's symmetric_stiffness is read (no effect on a dead pressure), and must be a number.
+  const std::string dead = Sub(kSmall, "</Boundary>",
+      "</Boundary>\n<Loads><surface_load surface=\"top\" type=\"pressure\"><pressure>0.1</pressure><linear>1</linear>"
+      "<symmetric_stiffness>0</symmetric_stiffness></surface_load></Loads>");
+  EXPECT_EQ(FebError(dead), "");
+  const std::string e2 = FebError(Sub(dead, "<symmetric_stiffness>0<", "<symmetric_stiffness>yes<"));
+  EXPECT_NE(e2.find("bad.feb:11:"), std::string::npos) << e2;
 }
 
 TEST(FebReaderErrorTest, BadNumbersAndMissingSetsNameTheLine) {
