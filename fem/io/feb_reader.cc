@@ -235,7 +235,8 @@ class FebParser {
     fm.fiber = a;
   }
 
-  // Adds the parts of an (uncoupled) FEBio material `m` of `type` to `fm`.
+  // Adds the parts of the FEBio material `m` of `type` to `fm` (the coupled laws
+  // only at the top level: FEBio mixes them only in a coupled "solid mixture").
   void AddParts(FebMaterial& fm, const XMLElement* m, const std::string& type, bool top) {
     Material& mat = fm.material;
     if (type == "Mooney-Rivlin") {
