@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
-#include <utility>
 #include <variant>
 
 #include <Eigen/LU>
@@ -529,14 +528,12 @@ void ValidateMaterial(const Material& m) {
       if (!std::isfinite(p->c5) || p->c5 < 0) fail(i, "c5", p->c5);
       if (!std::isfinite(p->lam_max) || p->lam_max < 1) fail(i, "lam_max", p->lam_max);
     } else if (IsCoupled(part)) {
-      const auto [mu, lambda] = std::visit(
-          [](const auto& q) -> std::pair<double, double> {
-            if constexpr (requires { q.lambda; }) return {q.mu, q.lambda};
-            else return {0.0, 0.0};
-          },
-          part);
+      const auto* nh = std::get_if<CoupledNeoHookean>(&part);
+      const auto* svk = std::get_if<StVenantKirchhoff>(&part);
+      const double mu = nh ? nh->mu : svk->mu, lambda = nh ? nh->lambda : svk->lambda;
       if (!std::isfinite(mu) || !(mu > 0)) fail(i, "mu", mu);
-      if (!std::isfinite(lambda) || !(lambda + 2 * mu / 3 > 0)) fail(i, "lambda (bulk modulus lambda + 2 mu/3 > 0)", lambda);
+      if (!std::isfinite(lambda) || !(lambda + 2 * mu / 3 > 0))
+        fail(i, "lambda (bulk modulus lambda + 2 mu/3 > 0)", lambda);
     } else if (const auto* p = std::get_if<ActiveFiber>(&part)) {
       try {
         p->law.Validate();

@@ -441,7 +441,8 @@ TEST(FebReaderErrorTest, FollowerPressureIsAnErrorDeadPressureIsRead) {
 
 TEST(FebReaderErrorTest, TractionPerCurrentAreaIsAnErrorLinearTractionIsRead) {
   const std::string current = Sub(kSmall, "</Boundary>",
-      "</Boundary>\n<Loads><surface_load surface=\"top\" type=\"traction\"><traction>0,0,0.1</traction></surface_load></Loads>");
+      "</Boundary>\n<Loads><surface_load surface=\"top\" type=\"traction\"><traction>0,0,0.1</traction>"
+      "</surface_load></Loads>");
   const std::string e = FebError(current);
   EXPECT_NE(e.find("bad.feb:11:"), std::string::npos) << e;
   EXPECT_NE(e.find("traction per current area (linear = 0"), std::string::npos) << e;
@@ -489,7 +490,8 @@ TEST(FebReaderErrorTest, CoupledNeoHookeanAndIsotropicElasticAreExactCoupledLaws
   EXPECT_NE(e.find("-1 < v < 0.5"), std::string::npos) << e;
   // Inside an uncoupled mixture a coupled law is an error (as in FEBio).
   const std::string mix = Sub(kSmall, "type=\"Mooney-Rivlin\"><c1>1</c1><k>10</k>",
-                              "type=\"uncoupled solid mixture\"><solid type=\"neo-Hookean\"><E>1</E><v>0.3</v></solid>");
+                              "type=\"uncoupled solid mixture\"><solid type=\"neo-Hookean\"><E>1</E><v>0.3</v>"
+                              "</solid>");
   EXPECT_NE(FebError(mix).find("'neo-Hookean' is not supported inside a mixture"), std::string::npos) << FebError(mix);
 }
 
