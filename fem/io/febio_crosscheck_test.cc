@@ -3,8 +3,8 @@
 // the FEBio logfile writer), and every logged value (node ux uy uz, element
 // sx ... sxz) is compared with the logfile FEBio 4 wrote for the same file
 // (testdata/febio/NOTICE.md says how). The cases cover what is FEBio-specific
-// in the reader: the load curves (SMOOTH, STEP, SMOOTH STEP; EXTRAPOLATE,
-// REPEAT, REPEAT OFFSET, evaluated past the curves' ends), the coupled
+// in the reader: the load curves (LINEAR, SMOOTH, STEP, SMOOTH STEP with
+// EXTRAPOLATE, REPEAT, REPEAT OFFSET, evaluated past the curves' ends), the coupled
 // neo-Hookean and isotropic elastic laws, Veronda-Westmann, trans iso
 // Mooney-Rivlin through its toe into the linear part, and a dead traction. On
 // tet4 both codes use the same element (one point, J = the element's
@@ -116,7 +116,7 @@ TEST_P(FebioCrossCheck, LogfilesMatchFebio4) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, FebioCrossCheck,
-                         ::testing::Values("curves", "coupled_nh", "svk", "vw", "timr"),
+                         ::testing::Values("curves", "curves2", "coupled_nh", "svk", "vw", "timr"),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

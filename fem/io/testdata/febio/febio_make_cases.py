@@ -84,6 +84,12 @@ write('curves', nh, pull(0.15, 1), tip('0,0.01,0.02', 2) + '\n' + tip('0,0,-0.02
       lc(1, 'SMOOTH', 'REPEAT OFFSET', [(0, 0), (0.25, 0.5), (0.5, 0.8), (0.75, 0.4), (1.0, 0.5)]) + '\n' +
       lc(2, 'STEP', 'EXTRAPOLATE', [(0, 0), (0.35, 1), (0.7, 2)]) + '\n' +
       lc(3, 'SMOOTH STEP', 'REPEAT', [(0, 0), (0.6, 1), (0.9, 0)]), steps=11, dt=0.15)
+# 1b. the other forms: LINEAR + EXTRAPOLATE on the pull, SMOOTH + EXTRAPOLATE (FEBio's secant) and STEP +
+#     REPEAT OFFSET on tip forces (its jumps, at 0.37 + k 0.79, fall on no step time).
+write('curves2', nh, pull(0.15, 1), tip('0,0.01,0.02', 2) + '\n' + tip('0,0,-0.004', 3).replace('"tip"', '"tip2"', 1),
+      lc(1, 'LINEAR', 'EXTRAPOLATE', [(0, 0), (0.5, 0.3), (1.0, 0.5)]) + '\n' +
+      lc(2, 'SMOOTH', 'EXTRAPOLATE', [(0, 0), (0.3, 0.5), (0.6, 0.7), (0.9, 1.2)]) + '\n' +
+      lc(3, 'STEP', 'REPEAT OFFSET', [(0, 0), (0.37, 1), (0.79, 1.5)]), steps=11, dt=0.15)
 # 2. coupled neo-Hookean, nonhomogeneous (pull + tip force).
 write('coupled_nh', nh, pull(0.4, 1), tip('0,0.05,0.05', 1), ramp)
 # 3. isotropic elastic (SVK), dead traction on xmax + tip force.
