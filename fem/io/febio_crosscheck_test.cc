@@ -6,11 +6,13 @@
 // in the reader: the load curves (LINEAR, SMOOTH, STEP, SMOOTH STEP with
 // EXTRAPOLATE, REPEAT, REPEAT OFFSET, evaluated past the curves' ends), the coupled
 // neo-Hookean and isotropic elastic laws, Veronda-Westmann, trans iso
-// Mooney-Rivlin through its toe into the linear part, and a dead traction. On
-// tet4 both codes use the same element (one point, J = the element's
-// dilatation), so they must agree to the solvers' tolerance: measured worst
-// 3e-10 of the largest value of a step (FEBio prints 12 digits); the test
-// asks 1e-6. (With LINEAR in place of STEP / SMOOTH the curves case differs
+// Mooney-Rivlin through its toe into the linear part, and a dead traction, on
+// tet4 and (the materials) on tet10 with tri6 surfaces. On tet4 both codes use
+// the same element (one point, J = the element's dilatation); the tet10 files
+// ask FEBio for cosim's tet10 (elem_type TET10G4, three-field-solid for the
+// uncoupled laws; FEBio's default is the 8-point displacement element). So
+// they must agree to the solvers' tolerance: measured worst 4e-9 of the
+// largest value of a step (FEBio prints 12 digits); the test asks 1e-6. (With LINEAR in place of STEP / SMOOTH the curves case differs
 // by 0.86 / 0.1 of the largest displacement; with the reader's former
 // uncoupled approximation of neo-Hookean, coupled_nh by 0.03.)
 #include <cmath>
@@ -116,7 +118,8 @@ TEST_P(FebioCrossCheck, LogfilesMatchFebio4) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, FebioCrossCheck,
-                         ::testing::Values("curves", "curves2", "coupled_nh", "svk", "vw", "timr"),
+                         ::testing::Values("curves", "curves2", "coupled_nh", "svk", "vw", "timr", "tet10_coupled_nh",
+                                           "tet10_svk", "tet10_vw", "tet10_timr"),
                          [](const auto& info) { return info.param; });
 
 }  // namespace
