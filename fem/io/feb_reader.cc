@@ -217,8 +217,16 @@ class FebParser {
       const std::string type = x_.Str(f->second, "type", "vector");
       if (type != "vector")
         x_.Fail(f->second, "fiber type '" + type + "' is not supported (uniform 'vector' only)");
-      const std::vector<double> v = x_.TextNumList(f->second);
-      if (v.size() != 3) x_.Fail(f->second, "fiber vector needs 3 numbers");
+      // The vector as the element's text, or (as FEBio Studio writes it) as the
+      // valuator's parameter: <fiber type="vector"><vector>x,y,z</vector></fiber>.
+      const XMLElement* vec = f->second;
+      if (const XMLElement* c = f->second->FirstChildElement()) {
+        if (std::string(c->Name()) != "vector" || c->NextSiblingElement())
+          x_.Fail(c, "a vector fiber has one parameter, <vector>x,y,z</vector>");
+        vec = c;
+      }
+      const std::vector<double> v = x_.TextNumList(vec);
+      if (v.size() != 3) x_.Fail(vec, "fiber vector needs 3 numbers");
       Eigen::Vector3d a(v[0], v[1], v[2]);
       if (!(a.norm() > 0)) x_.Fail(f->second, "zero fiber vector");
       return a.normalized();

@@ -559,6 +559,14 @@ TEST(FebReaderErrorTest, TransIsoMooneyRivlinActiveContractionAndMissingFiberNam
   const std::string e3 = FebError(Sub(no_ac, "<c4>10</c4>", "<c4>-1</c4>"));
   EXPECT_NE(e3.find("bad.feb:2:"), std::string::npos) << e3;
   EXPECT_NE(e3.find("c4"), std::string::npos) << e3;
+  // FEBio Studio's form of the same fiber: the vector as the valuator's parameter.
+  const Problem ps = ParseFeb(Sub(no_ac, "<fiber type=\"vector\">1,0,0</fiber>",
+                                  "<fiber type=\"vector\">\n<vector>0,2,0</vector>\n</fiber>"), "timr.feb");
+  EXPECT_NEAR((ps.model.mesh.element_fiber.at(0) - Eigen::Vector3d::UnitY()).norm(), 0, 1e-15);
+  const std::string e5 = FebError(Sub(no_ac, "<fiber type=\"vector\">1,0,0</fiber>",
+                                      "<fiber type=\"vector\">\n<vec>0,2,0</vec>\n</fiber>"));
+  EXPECT_NE(e5.find("bad.feb:3:"), std::string::npos) << e5;
+  EXPECT_NE(e5.find("<vector>x,y,z</vector>"), std::string::npos) << e5;
   const Problem p = ParseFeb(Sub(no_ac, "<fiber type=\"vector\">1,0,0</fiber>", "<fiber>0,0,3</fiber>"), "timr.feb");
   const Material& m = p.model.materials[0];
   ASSERT_EQ(m.parts.size(), 2u);
