@@ -7,6 +7,7 @@
 // incompressible uniaxial, equibiaxial and simple-shear deformations.
 #include "fem/material.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -63,6 +64,7 @@ struct MaterialCase {
   double activation = 0.0;
   bool has_energy = true;   // false: active stress present (no W)
   bool deviatoric = true;   // S : C = 0 and W(sF) = W(F)
+  double bulk0 = 0.0;       // coupled parts: initial bulk modulus (the tangent at F = I adds bulk0 I (x) I)
 };
 
 std::ostream& operator<<(std::ostream& os, const MaterialCase& c) { return os << c.name; }
@@ -95,6 +97,28 @@ std::vector<MaterialCase> AllCases() {
     Material m = One("nh+hgo", NeoHookean{0.05});
     m.parts.push_back(HgoFiber{0.17763, -0.16091});
     c.push_back({"NeoHookeanPlusHgo", m, a0});
+  }
+  c.push_back({"VerondaWestmann", One("vw", VerondaWestmann{0.1, 2.0})});
+  // FEBio "trans iso Mooney-Rivlin" fibers: a toe with a kink at lam_max, the
+  // C1 form (c3 = 0), and FEBio's ligament constants (c4 = 116: the Ei branch
+  // of the energy and a stiff linear part).
+  c.push_back({"ExpLinearFiber", One("el", ExpLinearFiber{0.02, 15.0, 3.0, 1.12}), a0});
+  c.push_back({"ExpLinearFiberC1", One("el", ExpLinearFiber{0.0, 20.0, 2.0, 1.1}), a0});
+  c.push_back({"ExpLinearFiberLigament", One("el", ExpLinearFiber{0.0139, 116.22, 535.039, 1.046}), a0});
+  {
+    Material m = One("timr", MooneyRivlin{0.1, 0.02});
+    m.parts.push_back(ExpLinearFiber{0.02, 15.0, 3.0, 1.12});
+    c.push_back({"TransIsoMooneyRivlin", m, a0});
+  }
+  // Coupled laws (full C, not projected): FEBio's neo-Hookean and isotropic
+  // elastic, from E = 1, v = 0.3 and a nearly incompressible v = 0.49.
+  for (double v : {0.3, 0.49}) {
+    const Lame l = LameFromYoungPoisson(1.0, v);
+    const std::string tag = v < 0.4 ? "" : "NearlyIncompressible";
+    c.push_back({"CoupledNeoHookean" + tag, One("cnh", CoupledNeoHookean{l.mu, l.lambda}), Vec3::Zero(), 0.0,
+                 true, false, l.lambda + 2 * l.mu / 3});
+    c.push_back({"StVenantKirchhoff" + tag, One("svk", StVenantKirchhoff{l.mu, l.lambda}), Vec3::Zero(), 0.0,
+                 true, false, l.lambda + 2 * l.mu / 3});
   }
   c.push_back({"MusclePresetPassive", MusclePreset(0.3), a0, 0.0});
   c.push_back({"MusclePresetActive", MusclePreset(0.3), a0, 0.7, false, false});
@@ -277,7 +301,7 @@ TEST_P(MaterialConformance, ObjectiveUnderRotation) {
 }
 
 TEST_P(MaterialConformance, IsochoricStressIsDeviatoricAndEnergyScaleInvariant) {
-  if (!GetParam().deviatoric) GTEST_SKIP() << "active stress is not projected (documented)";
+  if (!GetParam().deviatoric) GTEST_SKIP() << "active stress or coupled law: not projected (documented)";
   for (const Mat3& F : Deformations()) {
     const Mat3 C = F.transpose() * F;
     const IsochoricResponse r = At(F);
@@ -305,7 +329,9 @@ TEST_P(MaterialConformance, SmoothThroughEqualStretches) {
   const Material& m = GetParam().material;
   const IsochoricResponse r0 = EvaluateIsochoric(m, in0, PartSelection::kIsotropicMatrix);
   const IsochoricResponse r1 = EvaluateIsochoric(m, in1, PartSelection::kIsotropicMatrix);
-  const double mu = std::max(InitialShearModulus(m), 1e-2);
+  // The perturbation's strain is ~1e-9; a coupled law also feels its volume
+  // change, through its bulk modulus.
+  const double mu = std::max({InitialShearModulus(m), GetParam().bulk0, 1e-2});
   EXPECT_LT((r1.S - r0.S).norm(), 1e-7 * mu);
   if (r0.CC.norm() > 0) {
     EXPECT_LT(RelErr(r1.CC, r0.CC), 1e-7);
@@ -324,7 +350,8 @@ TEST_P(MaterialConformance, SmoothThroughEqualStretches) {
 
 TEST_P(MaterialConformance, SmallStrainTangentIsIsotropicShearPlusFibers) {
   // At the identity the matrix tangent is 2 mu0 (II - 1/3 I (x) I), i.e. the
-  // initial shear modulus reported by InitialShearModulus.
+  // initial shear modulus reported by InitialShearModulus (coupled laws add
+  // their bulk modulus: lambda I (x) I + 2 mu II).
   const Material& m = GetParam().material;
   MaterialPointInput in;
   const IsochoricResponse r = EvaluateIsochoric(m, in, PartSelection::kIsotropicMatrix);
@@ -335,7 +362,8 @@ TEST_P(MaterialConformance, SmallStrainTangentIsIsotropicShearPlusFibers) {
     ref(i, i) = 4.0 / 3.0 * mu0;
     ref(i + 3, i + 3) = mu0;
   }
-  EXPECT_LT((r.CC - ref).norm(), 1e-12 * (mu0 + 1e-300) + 1e-300);
+  ref.topLeftCorner<3, 3>().array() += GetParam().bulk0;
+  EXPECT_LT((r.CC - ref).norm(), 1e-12 * (mu0 + GetParam().bulk0 + 1e-300) + 1e-300);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMaterials, MaterialConformance, ::testing::ValuesIn(AllCases()),
@@ -535,14 +563,16 @@ TEST(OgdenTest, ExactAtEqualAndNearlyEqualStretches) {
   ExpectRel(s1(0, 0) - 0.5 * (s1(1, 1) + s1(2, 2)), ref, 1e-8, "nearly equal");
 }
 
-// Transversely isotropic: matrix + HGO fiber along the loading direction.
-void CheckFiberClosedForms(const HgoFiber& f, double mu) {
-  Material m = One("nh+hgo", NeoHookean{mu});
+// Transversely isotropic: matrix + a fiber family along the loading
+// direction, w4(I4) = dW/dI4 of the fiber in closed form.
+template <class W4>
+void CheckFiberClosedForms(const IsochoricPart& f, W4 w4, double mu) {
+  Material m = One("nh+fiber", NeoHookean{mu});
   m.parts.push_back(f);
   const Vec3 e1 = Vec3::UnitX(), e2 = Vec3::UnitY();
   for (double l : kStretches) {
     const Mat3 su = IsoCauchy(m, Uniaxial(l), e1);
-    const double fiber = 2 * HgoW4(f, l * l) * l * l;
+    const double fiber = 2 * w4(l * l) * l * l;
     ExpectRel(su(0, 0) - su(1, 1), mu * (l * l - 1 / l) + fiber, kClosedFormTol,
               "uniaxial l=" + std::to_string(l));
     const Mat3 se = IsoCauchy(m, Equibiaxial(l), e1);
@@ -557,14 +587,18 @@ void CheckFiberClosedForms(const HgoFiber& f, double mu) {
   }
   for (double g : kShears) {
     const Mat3 ss = IsoCauchy(m, Shear(g), e2);
-    const double w4 = HgoW4(f, 1 + g * g);
-    ExpectRel(ss(0, 1), mu * g + 2 * w4 * g, kClosedFormTol, "shear12");
-    ExpectRel(ss(0, 0) - ss(2, 2), mu * g * g + 2 * w4 * g * g, kClosedFormTol, "shear11");
-    ExpectRel(ss(1, 1) - ss(2, 2), 2 * w4, kClosedFormTol, "shear22");
+    const double w4g = w4(1 + g * g);
+    ExpectRel(ss(0, 1), mu * g + 2 * w4g * g, kClosedFormTol, "shear12");
+    ExpectRel(ss(0, 0) - ss(2, 2), mu * g * g + 2 * w4g * g * g, kClosedFormTol, "shear11");
+    ExpectRel(ss(1, 1) - ss(2, 2), 2 * w4g, kClosedFormTol, "shear22");
     // Fiber along e1 is not stretched by this shear (F e1 = e1): matrix only.
     const Mat3 s1 = IsoCauchy(m, Shear(g), e1);
     ExpectRel(s1(0, 1), mu * g, kClosedFormTol, "shear12, unstretched fiber");
   }
+}
+
+void CheckFiberClosedForms(const HgoFiber& f, double mu) {
+  CheckFiberClosedForms(f, [&](double i4) { return HgoW4(f, i4); }, mu);
 }
 
 TEST(HgoFiberTest, IncompressibleClosedFormsStudySofteningK2) {
@@ -575,6 +609,119 @@ TEST(HgoFiberTest, IncompressibleClosedFormsZeroK2) {
 }
 TEST(HgoFiberTest, IncompressibleClosedFormsStiffeningK2) {
   CheckFiberClosedForms(HgoFiber{0.05, 2.0}, 0.05);
+}
+
+// ---------------------------------------------------------------------------
+// FEBio's Veronda-Westmann and trans iso Mooney-Rivlin (exp-linear fiber)
+
+// W1 = c1 c2 exp(c2 (I1 - 3)), W2 = -c1 c2 / 2 in the closed forms above.
+TEST(VerondaWestmannTest, IncompressibleClosedForms) {
+  const double c1 = 0.1, c2 = 2.0;
+  auto w1 = [&](double I1) { return c1 * c2 * std::exp(c2 * (I1 - 3)); };
+  const double w2 = -0.5 * c1 * c2;
+  CheckIsotropicClosedForms(
+      One("vw", VerondaWestmann{c1, c2}),
+      [&](double l) { return 2 * (l * l - 1 / l) * (w1(l * l + 2 / l) + w2 / l); },
+      [&](double l) {
+        return 2 * (l * l - std::pow(l, -4)) * (w1(2 * l * l + std::pow(l, -4)) + l * l * w2);
+      },
+      [&](double g) {
+        const double W1 = w1(3 + g * g);
+        return Vec3(2 * g * (W1 + w2), 2 * W1 * g * g, -2 * w2 * g * g);
+      });
+  EXPECT_DOUBLE_EQ(InitialShearModulus(One("vw", VerondaWestmann{c1, c2})), c1 * c2);
+}
+
+// FEBio's fiber stress sn(lbar) = lbar dW/dlbar of FEFiberExpLinearUC, written
+// out independently of the implementation; dW/dI4 = sn / (2 I4).
+double ExpLinearSn(const ExpLinearFiber& f, double lam) {
+  if (lam < 1) return 0;
+  const double c3 = f.c3 == 0 ? f.c5 / f.c4 * std::exp(-f.c4 * (f.lam_max - 1)) : f.c3;
+  if (lam < f.lam_max) return c3 * (std::exp(f.c4 * (lam - 1)) - 1);
+  return f.c5 * lam + c3 * (std::exp(f.c4 * (f.lam_max - 1)) - 1) - f.c5 * f.lam_max;
+}
+
+TEST(ExpLinearFiberTest, IncompressibleClosedForms) {
+  // The stretches 0.6 ... 1.9 and shears cover the slack, toe and linear parts.
+  for (const ExpLinearFiber& f : {ExpLinearFiber{0.02, 15.0, 3.0, 1.12}, ExpLinearFiber{0.0, 20.0, 2.0, 1.1},
+                                  ExpLinearFiber{0.0139, 116.22, 535.039, 1.046}}) {
+    CheckFiberClosedForms(f, [&](double i4) { return ExpLinearSn(f, std::sqrt(i4)) / (2 * i4); }, 0.05);
+  }
+}
+
+// FEBio writes the trans iso Mooney-Rivlin Cauchy stress spatially
+// (FETransIsoMooneyRivlin::DevStress): with Bbar = J^-2/3 F F^T,
+//   sigma = 2/J dev[(c1 + c2 I1bar) Bbar - c2 Bbar^2] + dev(sn(lbar)/J a (x) a),
+// a = F a0 / |F a0|, lbar = J^-1/3 |F a0|. cosim's material-form S pushed
+// forward must equal it at compressible (J != 1) deformations too.
+TEST(ExpLinearFiberTest, TransIsoMooneyRivlinEqualsFebiosSpatialStress) {
+  const double c1 = 0.1, c2 = 0.02;
+  const ExpLinearFiber f{0.02, 15.0, 3.0, 1.12};
+  Material m = One("timr", MooneyRivlin{c1, c2});
+  m.parts.push_back(f);
+  std::mt19937 rng(4321);
+  std::uniform_real_distribution<double> u(0.8, 1.3);
+  const Vec3 a0 = CaseFiber();
+  auto dev = [](const Mat3& A) { return Mat3(A - A.trace() / 3 * Mat3::Identity()); };
+  int toe = 0, linear = 0;
+  for (int s = 0; s < 40; ++s) {
+    const Mat3 F = RandomRotation(rng) * Vec3(u(rng), u(rng), u(rng)).asDiagonal() * RandomRotation(rng);
+    const double J = F.determinant();
+    const Mat3 Bb = std::pow(J, -2.0 / 3.0) * F * F.transpose();
+    const double I1 = Bb.trace();
+    const Vec3 fa = F * a0;
+    const double lbar = fa.norm() / std::cbrt(J);
+    const Vec3 a = fa.normalized();
+    const Mat3 ref = 2 / J * dev((c1 + c2 * I1) * Bb - c2 * Bb * Bb) +
+                     dev(ExpLinearSn(f, lbar) / J * a * a.transpose());
+    const Mat3 sigma = IsoCauchy(m, F, a0);
+    EXPECT_LT(RelErr(sigma, ref), 1e-13) << "F =\n" << F << "\nlbar = " << lbar;
+    toe += lbar > 1 && lbar < f.lam_max;
+    linear += lbar >= f.lam_max;
+  }
+  EXPECT_GE(toe, 3);
+  EXPECT_GE(linear, 3);
+}
+
+// The toe energy c3 [exp(-c4) (Ei(c4 lbar) - Ei(c4)) - ln lbar] (FEBio's
+// DevFiberStrainEnergyDensity) is integrated by Gauss-Legendre where that
+// form cancels (c4 (lbar - 1) <= 1): both agree where the form is still
+// accurate, the energy is continuous at lam_max, and it stays finite where
+// Ei(c4 lbar) alone would overflow (c4 lbar > 710).
+TEST(ExpLinearFiberTest, EnergyMatchesFebiosClosedFormAndStaysFinite) {
+  auto W = [](const ExpLinearFiber& f, double lbar) {
+    MaterialPointInput in;
+    in.F = Uniaxial(lbar);  // J = 1: lbar is the fiber stretch along e1
+    in.a0 = Vec3::UnitX();
+    return Evaluate(f, in).W;
+  };
+  const ExpLinearFiber f{0.02, 10.0, 3.0, 1.5};
+  for (double lbar : {1.02, 1.05, 1.099, 1.1, 1.101, 1.2, 1.45}) {
+    const double closed = f.c3 * (std::exp(-f.c4) * (std::expint(f.c4 * lbar) - std::expint(f.c4)) - std::log(lbar));
+    // The closed form itself loses ~log10(1/(c4 (lbar - 1))^2) digits to cancellation.
+    EXPECT_NEAR(W(f, lbar), closed, 1e-13 * f.c3 / f.c4) << lbar;
+  }
+  // Across lam_max the energy is continuous with slope sn / lbar from both sides.
+  const double h = 1e-6, slope = ExpLinearSn(f, 1.5) / 1.5;
+  EXPECT_NEAR((W(f, 1.5 + h) - W(f, 1.5)) / h, slope, 1e-5 * slope);
+  EXPECT_NEAR((W(f, 1.5) - W(f, 1.5 - h)) / h, slope, 1e-5 * slope);
+  // Small strain: W ~ c3 c4 (lbar - 1)^2 / 2 (1 + O(lbar - 1)).
+  const double d = 1e-5;
+  EXPECT_NEAR(W(f, 1 + d), 0.5 * f.c3 * f.c4 * d * d, 1e-4 * 0.5 * f.c3 * f.c4 * d * d);
+  // c4 = 800: exp(-c4) Ei(c4 lbar) is finite (1.3e10 at lbar = 1.03), Ei alone is not.
+  const ExpLinearFiber stiff{1e-3, 800.0, 50.0, 1.05};
+  const double ws = W(stiff, 1.03);
+  EXPECT_TRUE(std::isfinite(ws));
+  EXPECT_GT(ws, 0);
+  // Against the toe integral by the trapezoidal rule on a fine grid.
+  double trap = 0;
+  const int n = 200000;
+  for (int i = 0; i <= n; ++i) {
+    const double s = 1 + 0.03 * i / n;
+    trap += (i == 0 || i == n ? 0.5 : 1.0) * std::expm1(800.0 * (s - 1)) / s;
+  }
+  trap *= 0.03 / n * stiff.c3;
+  EXPECT_NEAR(ws, trap, 1e-8 * trap);
 }
 
 TEST(HgoFiberTest, SmallK2LimitIsQuadratic) {
@@ -609,6 +756,105 @@ TEST(HgoFiberTest, NonUnitFiberDirectionIsNormalised) {
   const Mat3 F = Uniaxial(1.2);
   const IsochoricResponse a = Eval(m, F, Vec3(1, 0, 0), 0), b = Eval(m, F, Vec3(3, 0, 0), 0);
   EXPECT_LT(RelErr(b.S, a.S), 1e-15);
+}
+
+// ---------------------------------------------------------------------------
+// Coupled laws: FEBio's neo-Hookean and isotropic elastic (St Venant-Kirchhoff)
+
+// Uniaxial stress, compressible and exact: F = diag(l, t, t), J = l t^2, the
+// lateral stress zero.
+//  neo-Hookean: J sigma = mu (B - I) + lambda ln J I, so sigma22 = 0 is
+//    mu (t^2 - 1) + lambda ln(l t^2) = 0 (solved for t by bisection) and
+//    sigma11 = mu (l^2 - t^2) / J.
+//  St Venant-Kirchhoff: S = lambda tr E I + 2 mu E, E = diag(l^2 - 1, t^2 - 1, t^2 - 1)/2,
+//    S22 = 0 gives t^2 - 1 = -lambda (l^2 - 1) / (2 (lambda + mu)) and
+//    S11 = lambda tr E + mu (l^2 - 1), sigma11 = l^2 S11 / J.
+// Simple shear F = I + g e1 (x) e2 (J = 1): neo-Hookean sigma = mu (B - I):
+//    sigma12 = mu g, sigma11 = mu g^2, sigma22 = sigma33 = 0; SVK: E12 = g/2,
+//    E22 = g^2/2, tr E = g^2/2, sigma = F S F^T.
+double NeoHookeanLateral(const Lame& lm, double l) {
+  auto g = [&](double t) { return lm.mu * (t * t - 1) + lm.lambda * std::log(l * t * t); };
+  double a = 0.2, b = 3.0;
+  EXPECT_NE(g(a) < 0, g(b) < 0);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (a + b);
+    if ((g(a) < 0) == (g(mid) < 0)) a = mid;
+    else b = mid;
+  }
+  return 0.5 * (a + b);
+}
+
+TEST(CoupledNeoHookeanTest, UniaxialAndSimpleShearClosedForms) {
+  for (double v : {0.0, 0.3, 0.49}) {
+    const Lame lm = LameFromYoungPoisson(2.0, v);
+    EXPECT_NEAR(lm.mu, 2.0 / (2 * (1 + v)), 1e-15);
+    EXPECT_NEAR(lm.lambda, v * 2.0 / ((1 + v) * (1 - 2 * v)), 1e-13);
+    const Material m = One("cnh", CoupledNeoHookean{lm.mu, lm.lambda});
+    for (double l : kStretches) {
+      const double t = NeoHookeanLateral(lm, l), J = l * t * t;
+      const Mat3 s = IsoCauchy(m, Vec3(l, t, t).asDiagonal());
+      EXPECT_NEAR(s(1, 1), 0, 1e-12 * lm.mu) << "v " << v << " l " << l;
+      EXPECT_NEAR(s(2, 2), 0, 1e-12 * lm.mu);
+      ExpectRel(s(0, 0), lm.mu * (l * l - t * t) / J, kClosedFormTol, "uniaxial l=" + std::to_string(l));
+      // Small strain: the lateral contraction is v (l - 1).
+      if (std::abs(l - 1) < 0.1) EXPECT_NEAR(1 - t, v * (l - 1), 0.5 * std::abs(l - 1) * std::abs(l - 1) + 1e-12);
+    }
+    for (double g : kShears) {
+      const Mat3 s = IsoCauchy(m, Shear(g));
+      ExpectRel(s(0, 1), lm.mu * g, kClosedFormTol, "shear12");
+      ExpectRel(s(0, 0), lm.mu * g * g, kClosedFormTol, "shear11");
+      EXPECT_NEAR(s(1, 1), 0, 1e-13 * lm.mu);
+      EXPECT_NEAR(s(2, 2), 0, 1e-13 * lm.mu);
+    }
+    // FEBio's energy mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2 at a compressible F.
+    const Mat3 F = Vec3(1.2, 0.9, 0.8).asDiagonal();
+    const double lnJ = std::log(F.determinant()), I1 = (F.transpose() * F).trace();
+    EXPECT_NEAR(Eval(m, F, Vec3::Zero(), 0).W, lm.mu * ((I1 - 3) / 2 - lnJ) + lm.lambda * lnJ * lnJ / 2, 1e-14);
+  }
+}
+
+TEST(StVenantKirchhoffTest, UniaxialAndSimpleShearClosedForms) {
+  for (double v : {0.0, 0.3, 0.49}) {
+    const Lame lm = LameFromYoungPoisson(2.0, v);
+    const Material m = One("svk", StVenantKirchhoff{lm.mu, lm.lambda});
+    for (double l : kStretches) {
+      const double t2 = 1 - lm.lambda * (l * l - 1) / (2 * (lm.lambda + lm.mu));  // = 1 - v (l^2 - 1)
+      // SVK's known pathology: the lateral stretch vanishes at l^2 = 1 + 1/v
+      // (l = 1.73 for v = 0.49); the stretches beyond have no uniaxial state.
+      if (t2 < 0.1) continue;
+      const double t = std::sqrt(t2), J = l * t2;
+      const double trE = 0.5 * (l * l - 1) + (t2 - 1);
+      const Mat3 s = IsoCauchy(m, Vec3(l, t, t).asDiagonal());
+      EXPECT_NEAR(s(1, 1), 0, 1e-12 * lm.mu) << "v " << v << " l " << l;
+      ExpectRel(s(0, 0), l * l * (lm.lambda * trE + lm.mu * (l * l - 1)) / J, kClosedFormTol,
+                "uniaxial l=" + std::to_string(l));
+      // SVK's uniaxial nominal stress l S11 = E (l^2 - 1) l / 2: Young's modulus times the Green strain.
+      ExpectRel(l * (lm.lambda * trE + lm.mu * (l * l - 1)), 2.0 * (l * l - 1) / 2 * l, 1e-12, "E * E11");
+    }
+    for (double g : kShears) {
+      // S = lambda g^2/2 I + mu [0 g 0; g g^2 0; 0 0 0], sigma = F S F^T.
+      Mat3 S = lm.lambda * g * g / 2 * Mat3::Identity();
+      S(0, 1) += lm.mu * g;
+      S(1, 0) += lm.mu * g;
+      S(1, 1) += lm.mu * g * g;
+      const Mat3 ref = Shear(g) * S * Shear(g).transpose();
+      EXPECT_LT(RelErr(IsoCauchy(m, Shear(g)), ref), kClosedFormTol) << g;
+    }
+  }
+}
+
+TEST(CoupledLawTest, ValidationAndModuli) {
+  const Lame lm = LameFromYoungPoisson(3.0, 0.25);
+  EXPECT_DOUBLE_EQ(InitialShearModulus(One("c", CoupledNeoHookean{lm.mu, lm.lambda})), lm.mu);
+  EXPECT_DOUBLE_EQ(InitialShearModulus(One("s", StVenantKirchhoff{lm.mu, lm.lambda})), lm.mu);
+  // No volumetric law needed (K = 0); a negative bulk modulus lambda + 2 mu / 3 is refused.
+  EXPECT_NO_THROW(ValidateMaterial(One("c", CoupledNeoHookean{lm.mu, lm.lambda})));
+  EXPECT_THROW(ValidateMaterial(One("c", CoupledNeoHookean{1.0, -1.0})), std::invalid_argument);
+  EXPECT_THROW(ValidateMaterial(One("s", StVenantKirchhoff{0.0, 1.0})), std::invalid_argument);
+  EXPECT_THROW(LameFromYoungPoisson(1.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(LameFromYoungPoisson(-1.0, 0.2), std::invalid_argument);
+  EXPECT_TRUE(IsCoupled(CoupledNeoHookean{}));
+  EXPECT_FALSE(IsCoupled(NeoHookean{}));
 }
 
 // ---------------------------------------------------------------------------
@@ -805,6 +1051,11 @@ TEST(MaterialInputTest, BadInputThrowsWithAMessage) {
   act_in.a0 = Vec3::UnitX();
   act_in.activation = std::nan("");
   EXPECT_THROW(EvaluateIsochoric(MusclePreset(), act_in), std::domain_error);
+  for (const ExpLinearFiber& e : {ExpLinearFiber{-1, 1, 1, 1.1}, ExpLinearFiber{0, 0, 1, 1.1},
+                                  ExpLinearFiber{1, 1, 1, 0.9}}) {
+    EXPECT_THROW(ValidateMaterial(One("el", e)), std::invalid_argument);
+  }
+  EXPECT_THROW(ValidateMaterial(One("vw", VerondaWestmann{0.1, 0.0})), std::invalid_argument);
   // Overflowing stiffening fiber: an exception, never inf / NaN.
   in.F = Uniaxial(6.0);
   in.a0 = Vec3::UnitX();

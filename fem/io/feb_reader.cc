@@ -120,19 +120,23 @@ class FebParser {
       for (const XMLElement* e = c->FirstChildElement(); e; e = e->NextSiblingElement()) {
         const std::string n = e->Name();
         if (n == "interpolate") {
+          // FEBio's enum (FECore/FELoadCurve.cpp), case-insensitive, or its number.
           const std::string v = Lower(x_.Text(e));
-          if (v == "linear") lc.interpolation = LoadCurve::Interpolation::kLinear;
-          else if (v == "step") {
-            lc.interpolation = LoadCurve::Interpolation::kStep;
-            Warn(e, "STEP interpolation: cosim holds the value of the previous point until the next");
-          } else if (v == "smooth") {
-            lc.interpolation = LoadCurve::Interpolation::kSmooth;
-            Warn(e, "SMOOTH interpolation: cosim uses a monotone cubic Hermite curve, which can "
-                    "differ from FEBio's smooth curve between the points");
-          } else x_.Fail(e, "interpolate '" + v + "' is not LINEAR, STEP or SMOOTH");
+          if (v == "linear" || v == "0") lc.interpolation = LoadCurve::Interpolation::kLinear;
+          else if (v == "step" || v == "1") lc.interpolation = LoadCurve::Interpolation::kFebioStep;
+          else if (v == "smooth" || v == "2") lc.interpolation = LoadCurve::Interpolation::kFebioSmooth;
+          else if (v == "smooth step" || v == "smooth-step" || v == "6")
+            lc.interpolation = LoadCurve::Interpolation::kFebioSmoothStep;
+          else
+            x_.Fail(e, "interpolate '" + v + "' is not supported (LINEAR, STEP, SMOOTH, SMOOTH STEP; "
+                       "the spline forms CUBIC SPLINE, CONTROL POINTS, APPROXIMATION, C2-SMOOTH are not)");
         } else if (n == "extend") {
           const std::string v = Lower(x_.Text(e));
-          if (v != "constant") x_.Fail(e, "extend '" + v + "' is not supported (CONSTANT only)");
+          if (v == "constant" || v == "0") lc.extend = LoadCurve::Extend::kConstant;
+          else if (v == "extrapolate" || v == "1") lc.extend = LoadCurve::Extend::kExtrapolate;
+          else if (v == "repeat" || v == "2") lc.extend = LoadCurve::Extend::kRepeat;
+          else if (v == "repeat offset" || v == "3") lc.extend = LoadCurve::Extend::kRepeatOffset;
+          else x_.Fail(e, "extend '" + v + "' is not CONSTANT, EXTRAPOLATE, REPEAT or REPEAT OFFSET");
         } else if (n == "points") {
           for (const XMLElement* pt = e->FirstChildElement(); pt; pt = pt->NextSiblingElement()) {
             const std::string pn = pt->Name();
@@ -213,8 +217,16 @@ class FebParser {
       const std::string type = x_.Str(f->second, "type", "vector");
       if (type != "vector")
         x_.Fail(f->second, "fiber type '" + type + "' is not supported (uniform 'vector' only)");
-      const std::vector<double> v = x_.TextNumList(f->second);
-      if (v.size() != 3) x_.Fail(f->second, "fiber vector needs 3 numbers");
+      // The vector as the element's text, or (as FEBio Studio writes it) as the
+      // valuator's parameter: <fiber type="vector"><vector>x,y,z</vector></fiber>.
+      const XMLElement* vec = f->second;
+      if (const XMLElement* c = f->second->FirstChildElement()) {
+        if (std::string(c->Name()) != "vector" || c->NextSiblingElement())
+          x_.Fail(c, "a vector fiber has one parameter, <vector>x,y,z</vector>");
+        vec = c;
+      }
+      const std::vector<double> v = x_.TextNumList(vec);
+      if (v.size() != 3) x_.Fail(vec, "fiber vector needs 3 numbers");
       Eigen::Vector3d a(v[0], v[1], v[2]);
       if (!(a.norm() > 0)) x_.Fail(f->second, "zero fiber vector");
       return a.normalized();
@@ -224,7 +236,15 @@ class FebParser {
     return {std::sin(ph) * std::cos(th), std::sin(ph) * std::sin(th), std::cos(ph)};
   }
 
-  // Adds the parts of an (uncoupled) FEBio material `m` of `type` to `fm`.
+  void SetFiber(FebMaterial& fm, const XMLElement* m, const Eigen::Vector3d& a) {
+    if (fm.has_fiber && (a - fm.fiber).norm() > 1e-9)
+      x_.Fail(m, "two different fiber directions in one material are not supported");
+    fm.has_fiber = true;
+    fm.fiber = a;
+  }
+
+  // Adds the parts of the FEBio material `m` of `type` to `fm` (the coupled laws
+  // only at the top level: FEBio mixes them only in a coupled "solid mixture").
   void AddParts(FebMaterial& fm, const XMLElement* m, const std::string& type, bool top) {
     Material& mat = fm.material;
     if (type == "Mooney-Rivlin") {
@@ -257,27 +277,50 @@ class FebParser {
       mat.parts.push_back(NeoHookean{P(p, "G", 0.0)});
       Volumetric(mat, p, m, top);
       if (top) mat.density = P(p, "density", 1.0);
-    } else if (type == "neo-Hookean" && top) {
+    } else if (type == "Veronda-Westmann") {
+      // FEBio FEVerondaWestmann: W = c1 (exp(c2 (I1bar - 3)) - 1) - c1 c2/2 (I2bar - 3) + U(J).
+      const auto p = Params(m, {"c1", "c2", "k", "density", "pressure_model"});
+      mat.parts.push_back(VerondaWestmann{P(p, "c1", 0.0), P(p, "c2", 0.0)});
+      Volumetric(mat, p, m, top);
+      if (top) mat.density = P(p, "density", 1.0);
+    } else if (type == "trans iso Mooney-Rivlin") {
+      // FEBio FETransIsoMooneyRivlin: Mooney-Rivlin c1, c2 + the exp-linear fiber
+      // (FEFiberExpLinearUC) c3, c4, c5, lam_max along <fiber> + U(J).
+      const auto p = Params(m, {"c1", "c2", "c3", "c4", "c5", "lam_max", "fiber", "active_contraction",
+                                "k", "density", "pressure_model"});
+      if (const auto ac = p.find("active_contraction"); ac != p.end())
+        x_.Fail(ac->second, "the active_contraction of a trans iso Mooney-Rivlin is not supported: FEBio "
+                            "scales its stress (not the calcium) by ascl, evaluates it at the deviatoric "
+                            "stretch and does not project it (FEActiveFiberContraction), so cosim's "
+                            "active_fiber does not represent it; use the cosim XML active_fiber");
+      if (!p.count("fiber"))
+        x_.Fail(m, "trans iso Mooney-Rivlin needs a <fiber> (FEBio 4 requires it)");
+      const double c1 = P(p, "c1", 0.0), c2 = P(p, "c2", 0.0);
+      if (c1 != 0 || c2 != 0) mat.parts.push_back(MooneyRivlin{c1, c2});
+      SetFiber(fm, m, FiberOf(m, p));
+      mat.parts.push_back(ExpLinearFiber{P(p, "c3", 0.0), P(p, "c4", 0.0), P(p, "c5", 0.0), P(p, "lam_max", 1.0)});
+      Volumetric(mat, p, m, top);
+      if (top) mat.density = P(p, "density", 1.0);
+    } else if ((type == "neo-Hookean" || type == "isotropic elastic") && top) {
+      // FEBio's coupled laws (FENeoHookean, FEIsotropicElastic) on the full F:
+      // no volumetric split (K = 0), so cosim's element is the plain
+      // displacement element, as FEBio's for coupled materials.
       const auto p = Params(m, {"E", "v", "density"});
-      const double E = P(p, "E", 0.0), v = P(p, "v", 0.0);
-      if (!(E > 0) || !(v > -1 && v < 0.5)) x_.Fail(m, "neo-Hookean needs E > 0 and -1 < v < 0.5");
-      mat.parts.push_back(NeoHookean{E / (2 * (1 + v))});
-      mat.volumetric.K = E / (3 * (1 - 2 * v));
-      mat.volumetric.form = Volumetric::Form::kLogSquared;
+      Lame l;
+      try {
+        l = LameFromYoungPoisson(P(p, "E", 0.0), P(p, "v", 0.0));
+      } catch (const std::exception& ex) {
+        x_.Fail(m, type + ": " + ex.what());
+      }
+      if (type == "neo-Hookean") mat.parts.push_back(CoupledNeoHookean{l.mu, l.lambda});
+      else mat.parts.push_back(StVenantKirchhoff{l.mu, l.lambda});
       mat.density = P(p, "density", 1.0);
-      Warn(m, "coupled neo-Hookean mapped to uncoupled neo-Hookean (mu = E/(2(1+v))) + K/2 (ln J)^2 "
-              "(K = E/(3(1-2v))): identical small-strain response, differs at finite strain "
-              "unless v is close to 0.5");
     } else if (type == "fiber-exp-pow-uncoupled" && !top) {
       const auto p = Params(m, {"ksi", "alpha", "beta", "theta", "phi", "fiber", "k"});
       if (P(p, "beta", 2.0) != 2.0)
         x_.Fail(m, "fiber-exp-pow-uncoupled with beta != 2 is not supported (HGO form needs 2)");
       if (P(p, "k", 0.0) != 0.0) Volumetric(mat, p, m, false);
-      const Eigen::Vector3d a = FiberOf(m, p);
-      if (fm.has_fiber && (a - fm.fiber).norm() > 1e-9)
-        x_.Fail(m, "two different fiber directions in one material are not supported");
-      fm.has_fiber = true;
-      fm.fiber = a;
+      SetFiber(fm, m, FiberOf(m, p));
       // FEBio W = ksi/(alpha beta) (exp(alpha (In - 1)^beta) - 1), In > 1; beta = 2.
       mat.parts.push_back(HgoFiber{P(p, "ksi", 0.0), P(p, "alpha", 0.0)});
     } else if (type == "uncoupled solid mixture" && top) {
@@ -302,10 +345,10 @@ class FebParser {
       if (mixture_k > 0) mat.volumetric.K = mixture_k;
     } else {
       x_.Fail(m, "material type '" + type + "' is not supported" +
-                     (top ? " (supported: Mooney-Rivlin, Ogden, incomp neo-Hookean, neo-Hookean "
-                            "(approximated), uncoupled solid mixture)"
+                     (top ? " (supported: Mooney-Rivlin, Ogden, incomp neo-Hookean, Veronda-Westmann, "
+                            "trans iso Mooney-Rivlin, neo-Hookean, isotropic elastic, uncoupled solid mixture)"
                           : " inside a mixture (supported: Mooney-Rivlin, Ogden, incomp "
-                            "neo-Hookean, fiber-exp-pow-uncoupled)"));
+                            "neo-Hookean, Veronda-Westmann, trans iso Mooney-Rivlin, fiber-exp-pow-uncoupled)"));
     }
   }
 
@@ -317,7 +360,7 @@ class FebParser {
       fm.material.name = x_.Str(m, "name", "material" + x_.Str(m, "id", "?"));
       fm.material.density = 1.0;
       AddParts(fm, m, x_.Str(m, "type"), true);
-      if (!(fm.material.volumetric.K > 0))
+      if (!HasCoupledParts(fm.material) && !(fm.material.volumetric.K > 0))
         x_.Fail(m, "material '" + fm.material.name + "' has no bulk modulus k > 0");
       if (fm.material.parts.empty()) x_.Fail(m, "material without an isochoric part");
       try {
@@ -477,7 +520,8 @@ class FebParser {
         if (r < 0) x_.Fail(d, "SolidDomain '" + name + "' names no <Elements> part");
         region_mat[r] = find_mat(d, x_.Str(d, "mat"));
         if (x_.Has(d, "type") || x_.Has(d, "elem_type") || d->FirstChildElement())
-          Warn(d, "domain formulation settings ignored: cosim uses its mean-dilatation element");
+          Warn(d, "domain formulation settings ignored: cosim uses its mean-dilatation element (the plain "
+                  "displacement element for coupled materials)");
       }
     }
     // Only the materials in use, in order.
@@ -785,11 +829,17 @@ class FebParser {
         if (!m.mesh.facet_sets.count(sl.facet_set))
           x_.Fail(e, "attribute 'surface': surface '" + sl.facet_set + "' is not defined");
         if (type == "traction") {
+          // FEBio FETractionLoad: the traction times the area of the current
+          // surface (linear = 0, the default; no stiffness) or of the reference
+          // surface (linear = 1: a dead load, cosim's surface load).
           double scale = 1;
+          bool linear = false;
           Eigen::Vector3d t = Eigen::Vector3d::Zero();
           for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
             const std::string cn = c->Name();
-            if (cn == "scale") {
+            if (cn == "linear") {
+              linear = x_.TextInt(c) != 0;
+            } else if (cn == "scale") {
               scale = x_.TextNum(c);
               sl.curve = CurveRef(c);
             } else if (cn == "traction") {
@@ -801,6 +851,10 @@ class FebParser {
               if (x_.TextInt(c) != 0) x_.Fail(c, "shells are not supported");
             } else x_.Fail(c, "unknown parameter of a traction load");
           }
+          if (!linear)
+            x_.Fail(e, "traction per current area (linear = 0, FEBio's default) is not supported; with "
+                       "<linear>1</linear> the traction acts per reference area (dead load), which cosim "
+                       "supports");
           sl.traction = scale * t;
         } else if (type == "pressure") {
           bool linear = false;
@@ -812,7 +866,9 @@ class FebParser {
             } else if (cn == "linear") {
               linear = x_.TextInt(c) != 0;
             } else if (cn == "symmetric_stiffness") {
-              continue;
+              // Only how FEBio symmetrises the follower pressure's stiffness; a
+              // dead pressure (the only one read) has none.
+              (void)x_.TextInt(c);
             } else if (cn == "shell_bottom") {
               if (x_.TextInt(c) != 0) x_.Fail(c, "shells are not supported");
             } else x_.Fail(c, "unknown parameter of a pressure load");
