@@ -399,7 +399,10 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
   if (distributed && options.resume)
     throw std::runtime_error("run: --resume is for single-process runs");
   const std::string ckpt_path = (fs::path(options.out_dir) / "checkpoint.bin").string();
-  const std::string fingerprint = problem.source.empty() ? std::string() : FingerprintFiles({problem.source});
+  // The problem file's bytes (a problem made in memory, e.g. by a test or the Python module,
+  // has no file: nothing to compare on resume).
+  const std::string fingerprint =
+      problem.source.empty() || !fs::is_regular_file(problem.source) ? std::string() : FingerprintFiles({problem.source});
   RunCheckpointing ck;
   ck.every = distributed ? 0 : options.checkpoint_every;
   ck.save = [&](const State& s, const RunResult& totals, double dt_next) {
