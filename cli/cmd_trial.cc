@@ -46,6 +46,9 @@ void Usage(std::FILE* to) {
                "                 the same FILE and options: the outputs are cut back to the\n"
                "                 checkpoint and the run goes on as if never stopped (bitwise,\n"
                "                 for the same thread count)\n"
+               "  --allow-changes with --resume: accept a trial file or FE model changed since the\n"
+               "                 checkpoint (e.g. other <step> settings for a hard phase); the run\n"
+               "                 goes on with them, no longer bitwise the original (summary says so)\n"
                "\n"
                "usage: cosim trial report DIR [--out FILE.html] [--compare DIR2] [--frames frames.txt]\n"
                "                          [--no-snapshots]\n"
@@ -159,6 +162,8 @@ int TrialCommand(const Args& args) {
         o.checkpoint_every = static_cast<int>(v);
       } else if (a == "--resume") {
         resume_dir = value();
+      } else if (a == "--allow-changes") {
+        o.allow_changes = true;
       } else if (!a.empty() && a[0] != '-' && file.empty()) {
         file = a;
       } else {
@@ -171,6 +176,8 @@ int TrialCommand(const Args& args) {
       if (o.dry_run) throw std::invalid_argument("--resume continues FE steps; --dry-run has none");
       o.out_dir = resume_dir;
       o.resume = true;
+    } else if (o.allow_changes) {
+      throw std::invalid_argument("--allow-changes goes with --resume DIR");
     }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "cosim trial: %s\n", e.what());

@@ -809,6 +809,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   int step = 0;
   size_t i_start = 0;
   double wall_before = 0;  // a resumed run: the wall time before its checkpoint
+  std::string resume_note;  // a resumed run with --allow-changes: what changed
   auto save_checkpoint = [&](size_t next) {
     const double tc = Now();
     fem::io::Checkpoint c;
@@ -852,9 +853,13 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
       throw std::runtime_error(ckpt_path + ": cannot resume: " + why);
     };
     if (c.String("kind") != "cosim trial") refuse("it is a checkpoint of a '" + c.String("kind") + "' run");
-    if (c.String("fingerprint") != fingerprint)
-      refuse("the trial file or the FE model changed since the checkpoint was written (" + spec.source + ", " +
-             spec.problem + ")");
+    if (c.String("fingerprint") != fingerprint) {
+      const std::string what = "the trial file or the FE model changed since the checkpoint was written (" +
+                               spec.source + ", " + spec.problem + ")";
+      if (!opt.allow_changes) refuse(what + "; --allow-changes continues with the new settings");
+      resume_note = "resumed with changes: " + what;
+      say("resume: " + what + ": continuing with the new settings (--allow-changes)");
+    }
     if (c.String("options") != optstr.str())
       refuse("the run was started with options '" + c.String("options") + "', this one has '" + optstr.str() +
              "' (give the same --passive / --isometric / --at-reference / --no-contact)");
@@ -998,6 +1003,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     << " [assembly " << Fmt(res.assemble_s, 4) << ", factorisation " << Fmt(res.factor_s, 4) << ", solves "
     << Fmt(res.solve_s, 4) << "], outputs " << Fmt(res.output_s, 3) << ")\n";
   s << cyc.how << "\n";
+  if (!resume_note.empty()) s << resume_note << "\n";
   if (!res.ellipticity.empty()) s << "strong ellipticity " << res.ellipticity << "\n";
   if (!model.tet10_vertex_check)
     s << "inversion check at the quadrature points only: at most " << res.max_vertex_folded

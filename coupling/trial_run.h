@@ -63,6 +63,10 @@ struct TrialRunOptions {
   // checkpoint, then the remaining steps; the result is bitwise the
   // uninterrupted run's for the same thread count.
   bool resume = false;
+  // With resume: accept a trial file or FE model changed since the checkpoint (e.g. other
+  // <step> settings to pass a hard phase); the run then continues from the checkpoint with the
+  // new settings, no longer bitwise the original, and the summary says so.
+  bool allow_changes = false;
   int checkpoint_every = -1;     // steps between checkpoints; -1: the trial file's <output checkpoint>
 };
 

@@ -207,6 +207,9 @@ TEST(TrialCliTest, KilledCoSimulationResumesToTheUninterruptedResultBitwise) {
       }
     }
   }
+  // --allow-changes is for --resume only.
+  EXPECT_EQ(Shell(cmd + " --allow-changes --out " + scratch / "x" + " > " + scratch / "ac.log" + " 2>&1"), 2);
+  EXPECT_NE(Slurp(scratch / "ac.log").find("--allow-changes goes with --resume DIR"), std::string::npos);
   // Other options than the run had: refused with what to give.
   const std::string log = scratch / "other.log";
   EXPECT_EQ(Shell(cmd + " --passive --resume " + scratch / "chain0" + " > " + log + " 2>&1"), 1);
