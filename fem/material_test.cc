@@ -32,7 +32,10 @@ Mat3 SqrtSym(const Mat3& C) {
 
 Mat3 RandomRotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0, 1);
-  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  // One draw per statement (argument evaluation order is unspecified: the same samples with
+  // every compiler).
+  const double w = n(rng), x = n(rng), y = n(rng), z = n(rng);
+  Eigen::Quaterniond q(w, x, y, z);
   q.normalize();
   return q.toRotationMatrix();
 }
@@ -664,8 +667,7 @@ TEST(ExpLinearFiberTest, TransIsoMooneyRivlinEqualsFebiosSpatialStress) {
   const Vec3 a0 = CaseFiber();
   auto dev = [](const Mat3& A) { return Mat3(A - A.trace() / 3 * Mat3::Identity()); };
   int toe = 0, linear = 0;
-  for (int s = 0; s < 40; ++s) {
-    const Mat3 F = RandomRotation(rng) * Vec3(u(rng), u(rng), u(rng)).asDiagonal() * RandomRotation(rng);
+  auto check = [&](const Mat3& F) {
     const double J = F.determinant();
     const Mat3 Bb = std::pow(J, -2.0 / 3.0) * F * F.transpose();
     const double I1 = Bb.trace();
@@ -678,6 +680,21 @@ TEST(ExpLinearFiberTest, TransIsoMooneyRivlinEqualsFebiosSpatialStress) {
     EXPECT_LT(RelErr(sigma, ref), 1e-13) << "F =\n" << F << "\nlbar = " << lbar;
     toe += lbar > 1 && lbar < f.lam_max;
     linear += lbar >= f.lam_max;
+  };
+  for (int s = 0; s < 40; ++s) {
+    // One draw per statement: the order of evaluation of function arguments is unspecified
+    // (GCC and Clang differ), and the deformations must be the same with every compiler.
+    const Mat3 Q1 = RandomRotation(rng);
+    const double d0 = u(rng), d1 = u(rng), d2 = u(rng);
+    const Mat3 Q2 = RandomRotation(rng);
+    check(Q1 * Vec3(d0, d1, d2).asDiagonal() * Q2);
+  }
+  // Stretches along the fiber (J = 1.01^3 lam, lbar = lam^(2/3)) that reach both the toe
+  // (lam 1.08, 1.15) and the linear part (1.3 ... 1.8), whatever the random draws gave.
+  for (double lam : {1.08, 1.15, 1.3, 1.45, 1.6, 1.8}) {
+    const Mat3 F = 1.01 * (Mat3::Identity() + (lam - 1) * a0 * a0.transpose());
+    check(F);
+    check(RandomRotation(rng) * F);
   }
   EXPECT_GE(toe, 3);
   EXPECT_GE(linear, 3);

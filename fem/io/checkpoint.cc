@@ -132,11 +132,11 @@ std::string Checkpoint::Serialize() const {
   };
   for (const auto& [k, v] : doubles_) {
     head(k, kDoubles, v.size());
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
   }
   for (const auto& [k, v] : ints_) {
     head(k, kInts, v.size());
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int64_t));
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int64_t));
   }
   for (const auto& [k, v] : strings_) {
     head(k, kString, v.size());
@@ -173,7 +173,8 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& source
       case kDoubles: {
         if (count > cur.Left() / sizeof(double)) cur.Fail("record '" + name + "' extends past the end of the file");
         std::vector<double> v(static_cast<std::size_t>(count));
-        std::memcpy(v.data(), cur.Bytes(count * sizeof(double), "a record").data(), v.size() * sizeof(double));
+        const std::string raw = cur.Bytes(count * sizeof(double), "a record");
+        if (!v.empty()) std::memcpy(v.data(), raw.data(), v.size() * sizeof(double));
         c.doubles_[name] = std::move(v);
         break;
       }
@@ -181,8 +182,8 @@ Checkpoint Checkpoint::Parse(const std::string& bytes, const std::string& source
         if (count > cur.Left() / sizeof(std::int64_t))
           cur.Fail("record '" + name + "' extends past the end of the file");
         std::vector<std::int64_t> v(static_cast<std::size_t>(count));
-        std::memcpy(v.data(), cur.Bytes(count * sizeof(std::int64_t), "a record").data(),
-                    v.size() * sizeof(std::int64_t));
+        const std::string raw = cur.Bytes(count * sizeof(std::int64_t), "a record");
+        if (!v.empty()) std::memcpy(v.data(), raw.data(), v.size() * sizeof(std::int64_t));
         c.ints_[name] = std::move(v);
         break;
       }
