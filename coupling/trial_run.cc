@@ -836,10 +836,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     c.SetDoubles("activation", loop.activation());
     c.SetDouble("next_substep", loop.next_substep());
     if (act_src) c.SetDoubles("activation_dynamics", act_src->Snapshot());
-    if (fe.contact()) c.SetDoubles("contact", fe.contact()->SaveCommitted());
-    std::vector<std::int64_t> pairs;
-    for (const auto& [a, b] : fe.solver().PatternPairs()) pairs.insert(pairs.end(), {a, b});
-    c.SetInts("pattern", pairs);
+    fe.SaveSolverHistory(&c);
     fe.SaveOutputs(&c);
     fem::io::SaveFileSizes("trial_outputs", opt.out_dir, trial_outputs, &c);
     c.WriteAtomic(ckpt_path);
@@ -871,16 +868,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
           std::to_string(omp_get_max_threads()) + ": results agree to the solver tolerance, not bitwise");
     fe.RestoreOutputs(c);
     fem::io::TruncateToCheckpoint(c, "trial_outputs", opt.out_dir);
-    const std::vector<std::int64_t>& pairs = c.Ints("pattern");
-    if (pairs.size() % 2) refuse("the sparsity pattern record is malformed");
-    std::vector<std::pair<int, int>> pp;
-    for (size_t k = 0; k < pairs.size(); k += 2) {
-      if (pairs[k] < 0 || pairs[k + 1] < 0 || pairs[k] >= mesh.NumNodes() || pairs[k + 1] >= mesh.NumNodes())
-        refuse("the sparsity pattern names a node outside the mesh");
-      pp.emplace_back(static_cast<int>(pairs[k]), static_cast<int>(pairs[k + 1]));
-    }
-    fe.solver().RestorePattern(pp);
-    if (fe.contact()) fe.contact()->LoadCommitted(c.Doubles("contact"));
+    fe.RestoreSolverHistory(c);
     const fem::State st = fem::io::LoadState(c, "state", model);
     const std::vector<double>& mot = c.Doubles("motions");
     if (mot.size() != 12 * bones.size()) refuse("it holds the motions of " + std::to_string(mot.size() / 12) + " bones");

@@ -221,6 +221,27 @@ void FeSession::RestoreOutputs(const Checkpoint& c) {
   vtu_->Restore(std::move(entries), std::move(surf));
 }
 
+void FeSession::SaveSolverHistory(Checkpoint* c) const {
+  if (contact_) c->SetDoubles("contact", contact_->SaveCommitted());
+  std::vector<std::int64_t> pairs;
+  for (const auto& [a, b] : solver_.PatternPairs()) pairs.insert(pairs.end(), {a, b});
+  c->SetInts("pattern", pairs);
+}
+
+void FeSession::RestoreSolverHistory(const Checkpoint& c) {
+  const std::vector<std::int64_t>& pairs = c.Ints("pattern");
+  const int nn = problem_.model.mesh.NumNodes();
+  if (pairs.size() % 2) throw std::runtime_error(c.source() + ": the checkpoint's sparsity pattern is malformed");
+  std::vector<std::pair<int, int>> pp;
+  for (size_t k = 0; k < pairs.size(); k += 2) {
+    if (pairs[k] < 0 || pairs[k + 1] < 0 || pairs[k] >= nn || pairs[k + 1] >= nn)
+      throw std::runtime_error(c.source() + ": the checkpoint's sparsity pattern names a node outside the mesh");
+    pp.emplace_back(static_cast<int>(pairs[k]), static_cast<int>(pairs[k + 1]));
+  }
+  solver_.RestorePattern(pp);
+  if (contact_) contact_->LoadCommitted(c.Doubles("contact"));
+}
+
 int FeSession::RigidSurfaceIndex(const std::string& name) const {
   for (size_t i = 0; i < problem_.rigid_surfaces.size(); ++i)
     if (problem_.rigid_surfaces[i].name == name) return static_cast<int>(i);
@@ -418,10 +439,7 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
     c.SetDoubles("times", {totals.assemble_seconds, totals.factor_seconds, totals.solve_seconds,
                            totals.analyze_seconds, totals.wall_seconds});
     SaveState(s, "state", &c);
-    if (session.contact()) c.SetDoubles("contact", session.contact()->SaveCommitted());
-    std::vector<std::int64_t> pairs;
-    for (const auto& [a, b] : solver.PatternPairs()) pairs.insert(pairs.end(), {a, b});
-    c.SetInts("pattern", pairs);
+    session.SaveSolverHistory(&c);
     session.SaveOutputs(&c);
     c.WriteAtomic(ckpt_path);
     solver.ForgetFactorization();  // the next step starts as a resumed run's does
@@ -439,17 +457,7 @@ RunSummary RunProblem(const Problem& problem, const RunOptions& options, std::os
       log << "resume: the checkpoint was written with " << c.Int("threads") << " threads, this run has "
           << omp_get_max_threads() << ": results agree to the solver tolerance, not bitwise\n";
     session.RestoreOutputs(c);
-    const std::vector<std::int64_t>& pairs = c.Ints("pattern");
-    if (pairs.size() % 2) refuse("the sparsity pattern record is malformed");
-    std::vector<std::pair<int, int>> pp;
-    const int nn = problem.model.mesh.NumNodes();
-    for (size_t k = 0; k < pairs.size(); k += 2) {
-      if (pairs[k] < 0 || pairs[k + 1] < 0 || pairs[k] >= nn || pairs[k + 1] >= nn)
-        refuse("the sparsity pattern names a node outside the mesh");
-      pp.emplace_back(static_cast<int>(pairs[k]), static_cast<int>(pairs[k + 1]));
-    }
-    solver.RestorePattern(pp);
-    if (session.contact()) session.contact()->LoadCommitted(c.Doubles("contact"));
+    session.RestoreSolverHistory(c);
     state = LoadState(c, "state", problem.model);
     const std::vector<std::int64_t>& k = c.Ints("totals");
     const std::vector<double>& t = c.Doubles("times");

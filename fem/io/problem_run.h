@@ -90,6 +90,12 @@ class FeSession {
   // checkpoint is written again, once. Process 0 only (others: no-ops).
   void SaveOutputs(Checkpoint* c) const;
   void RestoreOutputs(const Checkpoint& c);
+  // What the solver and contact carry from step to step beyond the State: the
+  // contact multipliers and active sets ("contact") and the sparsity pattern
+  // grown by contact ("pattern"). Restore throws std::runtime_error naming the
+  // checkpoint file for a malformed record.
+  void SaveSolverHistory(Checkpoint* c) const;
+  void RestoreSolverHistory(const Checkpoint& c);
 
  private:
   const Problem& problem_;
