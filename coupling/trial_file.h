@@ -14,6 +14,7 @@
 
 #include "coupling/activation_dynamics.h"
 #include "emg/pipeline.h"
+#include "fem/active.h"
 #include "fem/solver_options.h"
 #include "multibody/scale.h"
 
@@ -103,6 +104,10 @@ struct TrialSpec {
   std::string frames;                    // registration: frames.txt of cosim model build
   Eigen::Vector3d gh_centre = Eigen::Vector3d::Constant(std::nan(""));  // FE frame [mm]
   std::string gh_bone = "humerus";
+  // <model><force_velocity v_max=".." curvature=".." eccentric_max=".."/>: Hill's
+  // force-velocity factor on every active fibre of the model's materials
+  // (the study's law has none; fem/active.h HillForceVelocity).
+  std::optional<fem::HillForceVelocity> force_velocity;
   // Bone motions relative to this skeleton body (the thorax): the FE model
   // does not move with the trunk; quasi-static FE steps are invariant to a
   // rigid motion of the whole. "" = ground.

@@ -416,6 +416,18 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   if (!spec.inversion_check.empty()) problem.model.tet10_vertex_check = spec.inversion_check == "vertices";
   // --no-contact: the bones' surfaces stay (they move and are written), the pairs go.
   if (opt.no_contact) problem.contact_pairs.clear();
+  if (spec.force_velocity) {
+    int applied = 0;
+    for (fem::Material& m : problem.model.materials)
+      for (fem::IsochoricPart& part : m.parts)
+        if (auto* a = std::get_if<fem::ActiveFiber>(&part)) a->force_velocity = *spec.force_velocity, ++applied;
+    if (applied == 0)
+      throw std::runtime_error(spec.source + ": <force_velocity>: the model " + spec.problem +
+                               " has no active fibre part to act on");
+    say("force-velocity: Hill, v_max " + Fmt(spec.force_velocity->v_max, 4) + " /s, curvature " +
+        Fmt(spec.force_velocity->curvature, 4) + ", eccentric plateau " + Fmt(spec.force_velocity->eccentric_max, 4) +
+        " on " + std::to_string(applied) + " active fibre part(s)");
+  }
   const Registration reg = ReadRegistration(spec.frames);
   const fem::Model& model = problem.model;
   const fem::Mesh& mesh = model.mesh;
@@ -754,8 +766,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     int folded = 0;
 #pragma omp parallel for schedule(static) reduction(+ : folded)
     for (int e = 0; e < ne; ++e) {
-      Eigen::Vector3d X[fem::kMaxElementNodes], ue[fem::kMaxElementNodes];
-      const fem::ElementInput in = fe.solver().assembler().MakeInput(e, s.u, ea[e], X, ue);
+      Eigen::Vector3d X[fem::kMaxElementNodes], ue[fem::kMaxElementNodes], u0[fem::kMaxElementNodes];
+      const fem::ElementInput in = fe.solver().assembler().MakeInput(e, s.u, ea[e], X, ue, fem::RateOf(s), u0);
       stretch[e] = fem::ComputeElementFields(in).fiber_stretch;
       if (!(fem::MinVertexJacobianRatio(in) > 0)) ++folded;
     }

@@ -96,6 +96,31 @@ TEST(TrialFile, BadValuesNameTheFileAndLine) {
   EXPECT_NE(dt.find("dt"), std::string::npos) << dt;
 }
 
+TEST(TrialFile, ForceVelocityIsReadFromTheModelElement) {
+  const std::string model = R"(<model problem="m.xml" frames="frames.txt"/>)";
+  auto with_model = [&](const std::string& m) {
+    std::string s = WithStep("");
+    s.replace(s.find(model), model.size(), m);
+    return s;
+  };
+  EXPECT_FALSE(ParseTrialFile(WithStep(""), "t.xml", "/base").force_velocity.has_value());
+  const TrialSpec s = ParseTrialFile(
+      with_model(R"(<model problem="m.xml" frames="frames.txt"><force_velocity v_max="12" curvature="0.3"/></model>)"),
+      "t.xml", "/base");
+  ASSERT_TRUE(s.force_velocity.has_value());
+  EXPECT_TRUE(s.force_velocity->enabled);
+  EXPECT_DOUBLE_EQ(s.force_velocity->v_max, 12.0);
+  EXPECT_DOUBLE_EQ(s.force_velocity->curvature, 0.3);
+  EXPECT_DOUBLE_EQ(s.force_velocity->eccentric_max, 1.5);
+  const std::string bad = ErrorOf(
+      with_model(R"(<model problem="m.xml" frames="frames.txt"><force_velocity eccentric_max="0.9"/></model>)"));
+  EXPECT_NE(bad.find("t.xml:3"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("eccentric_max"), std::string::npos) << bad;
+  const std::string unknown = ErrorOf(
+      with_model(R"(<model problem="m.xml" frames="frames.txt"><force_velocity vmax="9"/></model>)"));
+  EXPECT_NE(unknown.find("vmax"), std::string::npos) << unknown;
+}
+
 TEST(TrialFile, SynthesizedEmgNeedsNoFile) {
   std::string s = WithStep("");
   const std::string old = R"(file="e.c3d" normalisation="trial_peak")";

@@ -45,6 +45,36 @@ double GwmActive::dActiveStressDLambda(double ca, double lambda) const {
   return tau_max * dq / ((1 + q) * (1 + q));
 }
 
+double HillForceVelocity::Factor(double rate) const {
+  const double x = rate / v_max;
+  if (x <= -1) return 0.0;
+  if (x <= 0) return (1 + x) / (1 - x / curvature);
+  const double s = (1 + 1 / curvature) / (eccentric_max - 1);
+  return eccentric_max - (eccentric_max - 1) / (1 + s * x);
+}
+
+double HillForceVelocity::dFactor(double rate) const {
+  const double x = rate / v_max;
+  if (x <= -1) return 0.0;
+  if (x <= 0) {
+    const double d = 1 - x / curvature;
+    return (1 + 1 / curvature) / (d * d) / v_max;
+  }
+  const double s = (1 + 1 / curvature) / (eccentric_max - 1);
+  const double d = 1 + s * x;
+  return (1 + 1 / curvature) / (d * d) / v_max;
+}
+
+void HillForceVelocity::Validate() const {
+  auto bad = [](const char* field, double v) {
+    throw std::invalid_argument(std::string("fem/active.cc: force_velocity.") + field +
+                                " out of range: " + std::to_string(v));
+  };
+  if (!std::isfinite(v_max) || !(v_max > 0)) bad("v_max (must be > 0)", v_max);
+  if (!std::isfinite(curvature) || !(curvature > 0)) bad("curvature (must be > 0)", curvature);
+  if (!std::isfinite(eccentric_max) || !(eccentric_max > 1)) bad("eccentric_max (must be > 1)", eccentric_max);
+}
+
 void GwmActive::Validate() const {
   auto bad = [](const char* field, double v) {
     throw std::invalid_argument(std::string("fem/active.cc: GwmActive.") + field +

@@ -49,4 +49,34 @@ struct GwmActive {
   void Validate() const;
 };
 
+// Hill's force-velocity relation (Hill 1938), an optional factor on the
+// active stress: T = T_gwm(Ca, lambda) f(r), with r = d lambda / dt the fibre
+// stretch rate [1/s] (reference fibre lengths per second; r < 0 shortening).
+// With x = r / v_max:
+//   shortening, -1 < x <= 0:  f = (1 + x) / (1 - x / k)   (Hill's hyperbola,
+//                             k = a / F0, f = 0 at the maximal shortening rate);
+//   x <= -1:                  f = 0;
+//   lengthening, x > 0:       f = e - (e - 1) / (1 + s x),  s = (1 + 1/k) / (e - 1)
+//                             (rises to the eccentric plateau e with the slope
+//                             of the shortening branch at x = 0: f is C^1).
+// f(0) = 1: an isometric (or static, dt = 0) state has the GWM stress.
+// Defaults after Zajac (1989): v_max = 10 lengths/s, k = 0.25; e = 1.5
+// (eccentric forces of 1.4-1.8 F0 are reported; Katz 1939, Joyce et al. 1969).
+// In a quasi-static step from t_n to t_n+1 the rate is the backward
+// difference r = (lambda - lambda_n) / dt, which adds T_gwm f'(r) / dt to the
+// fibre's stiffness dT/dlambda: the viscosity that keeps the incremental
+// problem strongly elliptic where the plateau of the GWM stress (T' ~ 0, a
+// Kirchhoff stress that does not grow with stretch) is not (fem/MATERIALS.md).
+struct HillForceVelocity {
+  bool enabled = false;
+  double v_max = 10.0;          // maximal shortening rate [1/s]
+  double curvature = 0.25;      // Hill's a / F0 [-]
+  double eccentric_max = 1.5;   // f for fast lengthening [-]
+  double Factor(double rate) const;   // f(r) [-]
+  double dFactor(double rate) const;  // df/dr [s]
+  // Throws std::invalid_argument naming the field unless v_max > 0,
+  // curvature > 0 and eccentric_max > 1 (all finite).
+  void Validate() const;
+};
+
 }  // namespace cosim::fem

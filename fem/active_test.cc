@@ -91,5 +91,74 @@ TEST(GwmActiveTest, ValidateNamesTheBadField) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Hill's force-velocity factor
+
+TEST(HillForceVelocityTest, ShorteningBranchIsHillsHyperbola) {
+  HillForceVelocity h;  // v_max 10 /s, k = 0.25, e = 1.5
+  EXPECT_EQ(h.Factor(0.0), 1.0);
+  EXPECT_EQ(h.Factor(-10.0), 0.0);   // at the maximal shortening rate
+  EXPECT_EQ(h.Factor(-25.0), 0.0);   // beyond it
+  EXPECT_EQ(h.dFactor(-25.0), 0.0);
+  // Hill (1938): (F + a)(v + b) = (F0 + a) b with a = k F0, b = k v_max, v = -r.
+  for (double v : {0.5, 1.0, 2.5, 5.0, 7.5, 9.9}) {
+    const double F = h.Factor(-v);
+    EXPECT_NEAR((F + 0.25) * (v + 2.5), 1.25 * 2.5, 1e-14) << v;
+  }
+  EXPECT_NEAR(h.Factor(-5.0), 1.0 / 6.0, 1e-15);  // (1 - 1/2) / (1 + 2)
+}
+
+TEST(HillForceVelocityTest, LengtheningRisesToTheEccentricPlateauAndIsC1AtZero) {
+  HillForceVelocity h;
+  const double slope0 = (1 + 1 / h.curvature) / h.v_max;  // 0.5 s
+  EXPECT_NEAR(h.dFactor(0.0), slope0, 1e-15);
+  EXPECT_NEAR(h.dFactor(1e-12), slope0, 1e-10);  // |f''| ~ 10 s^2 near 0
+  EXPECT_NEAR(h.dFactor(-1e-12), slope0, 1e-10);
+  EXPECT_NEAR(h.Factor(1e7), h.eccentric_max, 1e-6);
+  // s = (1 + 1/k) / (e - 1) = 10: f(x = 0.5) = 1.5 - 0.5 / 6.
+  EXPECT_NEAR(h.Factor(5.0), 1.5 - 0.5 / 6.0, 1e-15);
+  double prev = -1;
+  for (double r = -12; r <= 40; r += 0.25) {  // monotone non-decreasing, within [0, e]
+    const double f = h.Factor(r);
+    EXPECT_GE(f, prev) << r;
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, h.eccentric_max);
+    prev = f;
+  }
+}
+
+TEST(HillForceVelocityTest, DerivativeMatchesCentralFiniteDifference) {
+  HillForceVelocity h;
+  h.v_max = 6.0;
+  h.curvature = 0.3;
+  h.eccentric_max = 1.8;
+  for (double r : {-5.9, -4.0, -1.0, -0.01, 0.01, 0.5, 3.0, 20.0}) {
+    const double d = 1e-6;
+    const double fd = (h.Factor(r + d) - h.Factor(r - d)) / (2 * d);
+    EXPECT_NEAR(h.dFactor(r), fd, 1e-8 * std::max(1.0, std::abs(fd))) << r;
+  }
+}
+
+TEST(HillForceVelocityTest, ValidateNamesTheBadField) {
+  const auto message = [](HillForceVelocity h) {
+    try {
+      h.Validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  HillForceVelocity h;
+  EXPECT_NO_THROW(h.Validate());
+  h.v_max = 0;
+  EXPECT_NE(message(h).find("v_max"), std::string::npos);
+  h = HillForceVelocity{};
+  h.curvature = std::nan("");
+  EXPECT_NE(message(h).find("curvature"), std::string::npos);
+  h = HillForceVelocity{};
+  h.eccentric_max = 1.0;
+  EXPECT_NE(message(h).find("eccentric_max"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cosim::fem

@@ -14,6 +14,7 @@ Assembler::Assembler(const Model& model)
       nqp_(static_cast<int>(StiffnessRule(model.mesh.element_type).size())) {
   const Mesh& mesh = model.mesh;
   const int nn = mesh.NumNodes(), ne = mesh.NumElements();
+  for (const Material& m : model.materials) rate_dependent_.push_back(IsRateDependent(m) ? 1 : 0);
   // Node graph.
   nbr_.assign(nn, {});
   // Every node has its diagonal block, also nodes no element uses (pilot
@@ -163,28 +164,49 @@ const Eigen::Vector3d* Assembler::ElementFibers(int e) const {
   return qp_fibers_.empty() ? nullptr : &qp_fibers_[static_cast<size_t>(e) * nqp_];
 }
 
+StepRate RateOf(const State& state) {
+  StepRate r;
+  if (state.u_prev.size() == state.u.size() && state.u.size() > 0 && state.dt_prev > 0) {
+    r.u_start = &state.u_prev;
+    r.dt = state.dt_prev;
+  }
+  return r;
+}
+
 ElementInput Assembler::MakeInput(int e, const Eigen::VectorXd& u, double activation,
-                                  Eigen::Vector3d* X, Eigen::Vector3d* ue) const {
+                                  Eigen::Vector3d* X, Eigen::Vector3d* ue, const StepRate& rate,
+                                  Eigen::Vector3d* ue_start) const {
   const Mesh& mesh = model_.mesh;
   const auto conn = mesh.Element(e);
   for (int a = 0; a < npe_; ++a) {
     X[a] = mesh.nodes[conn[a]];
     ue[a] = u.segment<3>(3 * conn[a]);
   }
+  const int mat = model_.region_material[mesh.element_region[e]];
   ElementInput in;
   in.type = mesh.element_type;
   in.X = X;
   in.u = ue;
-  in.material = &model_.materials[model_.region_material[mesh.element_region[e]]];
+  in.material = &model_.materials[mat];
   in.fibers = ElementFibers(e);
   in.activation = activation;
   in.vertex_check = model_.tet10_vertex_check;
+  if (rate.u_start && rate.dt > 0 && ue_start && rate_dependent_[mat]) {
+    if (rate.u_start->size() != u.size())
+      throw std::invalid_argument("fem/assembler.cc: the step's start displacement has " +
+                                  std::to_string(rate.u_start->size()) + " entries, u has " +
+                                  std::to_string(u.size()));
+    for (int a = 0; a < npe_; ++a) ue_start[a] = rate.u_start->segment<3>(3 * conn[a]);
+    in.u_start = ue_start;
+    in.dt = rate.dt;
+  }
   return in;
 }
 
 AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
                                    const std::vector<double>& element_activation,
-                                   Eigen::VectorXd* f_int, SparseMatrix* K) const {
+                                   Eigen::VectorXd* f_int, SparseMatrix* K,
+                                   const StepRate& rate) const {
   const Mesh& mesh = model_.mesh;
   f_int->setZero(3 * mesh.NumNodes());
   if (K) {
@@ -209,8 +231,8 @@ AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
 #pragma omp for schedule(static)
     for (int k = 0; k < n; ++k) {
       const int e = color[k];
-      Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes];
-      const ElementInput in = MakeInput(e, u, element_activation[e], X, ue);
+      Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes], u0[kMaxElementNodes];
+      const ElementInput in = MakeInput(e, u, element_activation[e], X, ue, rate, u0);
       ElementOutput out;
       try {
         ComputeElement(in, K != nullptr, &out);
@@ -245,10 +267,10 @@ AssemblyStatus Assembler::Assemble(const Eigen::VectorXd& u,
   if (failed >= 0) {
     st.ok = false;
     st.element = failed;
-    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes];
+    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes], u0[kMaxElementNodes];
     ElementOutput out;
     try {
-      ComputeElement(MakeInput(failed, u, element_activation[failed], X, ue), false, &out);
+      ComputeElement(MakeInput(failed, u, element_activation[failed], X, ue, rate, u0), false, &out);
     } catch (const std::exception& ex) {
       out.status = ElementStatus::kNotFinite;
       st.message = ex.what();

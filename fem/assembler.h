@@ -29,6 +29,17 @@ struct AssemblyStatus {
   std::string message;  // what the material or element said about the failure ("" if none)
 };
 
+// The start of a step, for rate-dependent materials (IsRateDependent):
+// displacement at the start [mm] (null: none, an isometric state) and the
+// step size [s].
+struct StepRate {
+  const Eigen::VectorXd* u_start = nullptr;
+  double dt = 0.0;
+};
+// The rate a converged state was reached with: its previous displacement
+// and step (State::u_prev, dt_prev); none before the first step.
+StepRate RateOf(const State& state);
+
 class Assembler {
  public:
   explicit Assembler(const Model& model);
@@ -39,8 +50,9 @@ class Assembler {
 
   // f_int (3 * nodes) and, if K is non-null, the tangent (same pattern as
   // Pattern(); values overwritten). element_activation: one value per element.
+  // rate: the step's start (rate-dependent materials only).
   AssemblyStatus Assemble(const Eigen::VectorXd& u, const std::vector<double>& element_activation,
-                          Eigen::VectorXd* f_int, SparseMatrix* K) const;
+                          Eigen::VectorXd* f_int, SparseMatrix* K, const StepRate& rate = {}) const;
 
   // Consistent mass matrix (density per material), same pattern [tonne].
   SparseMatrix Mass() const;
@@ -63,9 +75,12 @@ class Assembler {
   // K(3a+i, 3b+j) += block(i, j) for a pair in the pattern (throws otherwise).
   void AddBlock(SparseMatrix* K, int a, int b, const Eigen::Matrix3d& block) const;
 
-  // Element input for element e at displacement u.
+  // Element input for element e at displacement u. With a rate and a
+  // rate-dependent material, ue_start (room for the element's nodes) takes
+  // the start displacements.
   ElementInput MakeInput(int e, const Eigen::VectorXd& u, double activation,
-                         Eigen::Vector3d* X, Eigen::Vector3d* ue) const;
+                         Eigen::Vector3d* X, Eigen::Vector3d* ue, const StepRate& rate = {},
+                         Eigen::Vector3d* ue_start = nullptr) const;
 
  private:
   void BuildPattern();
@@ -83,6 +98,7 @@ class Assembler {
   // the column(s) of node b (3 * position of a in b's neighbour list).
   std::vector<int> block_offset_;
   std::vector<Eigen::Vector3d> qp_fibers_;  // nelem * nqp, empty if no fibers
+  std::vector<char> rate_dependent_;        // per material (IsRateDependent)
 };
 
 }  // namespace cosim::fem

@@ -16,6 +16,7 @@ namespace {
 struct PointKinematics {
   Eigen::Matrix<double, kMaxElementNodes, 3> G;  // dN/dX, rows = nodes
   Mat3 F;
+  Mat3 F_start;  // at the start of the step (rate-dependent materials; else identity)
   double J;
   double dV;  // weight * det(dX/dxi)
 };
@@ -31,9 +32,11 @@ bool Kinematics(const ElementInput& in, const QuadraturePoint& qp, PointKinemati
   if (!(det0 > 0)) return false;
   const Mat3 J0inv = J0.inverse();
   k->F = Mat3::Identity();
+  k->F_start = Mat3::Identity();
   for (int a = 0; a < n; ++a) {
     k->G.row(a) = dN.row(a) * J0inv;  // dN/dX = dN/dxi * dxi/dX
     k->F += in.u[a] * k->G.row(a);
+    if (in.u_start) k->F_start += in.u_start[a] * k->G.row(a);
   }
   k->J = k->F.determinant();
   k->dV = qp.weight * det0;
@@ -52,6 +55,19 @@ Eigen::Matrix<double, 6, 3> BMatrix(const Mat3& F, const Eigen::RowVector3d& G) 
     B(5, i) = F(i, 0) * G(2) + F(i, 2) * G(0);
   }
   return B;
+}
+
+// The material point's inputs at quadrature point q.
+MaterialPointInput PointInput(const ElementInput& in, const PointKinematics& k, int q) {
+  MaterialPointInput mp;
+  mp.F = k.F;
+  mp.activation = in.activation;
+  if (in.fibers) mp.a0 = in.fibers[q];
+  if (in.u_start && in.dt > 0 && mp.a0.squaredNorm() > 0) {
+    mp.fiber_stretch_start = (k.F_start * mp.a0.normalized()).norm();
+    mp.dt = in.dt;
+  }
+  return mp;
 }
 
 }  // namespace
@@ -118,10 +134,7 @@ void ComputeElement(const ElementInput& in, bool want_tangent, ElementOutput* ou
   ElementVector dvdx = ElementVector::Zero(nd);
   for (int q = 0; q < nq; ++q) {
     const PointKinematics& k = pk[q];
-    MaterialPointInput mp;
-    mp.F = k.F;
-    mp.activation = in.activation;
-    if (in.fibers) mp.a0 = in.fibers[q];
+    const MaterialPointInput mp = PointInput(in, k, q);
     const IsochoricResponse r = EvaluateIsochoric(*in.material, mp);
     if (!std::isfinite(r.W) || !r.S.allFinite() || (want_tangent && !r.CC.allFinite())) {
       out->status = ElementStatus::kNotFinite;
@@ -181,10 +194,7 @@ ElementFields ComputeElementFields(const ElementInput& in) {
   double fiber_stretch = 0, fiber_stress = 0, fiber_active = 0;
   for (int q = 0; q < nq; ++q) {
     const PointKinematics& k = pk[q];
-    MaterialPointInput mp;
-    mp.F = k.F;
-    mp.activation = in.activation;
-    if (in.fibers) mp.a0 = in.fibers[q];
+    const MaterialPointInput mp = PointInput(in, k, q);
     const double w = k.dV / V;
     // The isotropic matrix is the response without a fiber direction (fiber
     // and active parts vanish for a0 = 0); the fiber stress is the rest.
@@ -229,10 +239,7 @@ double ElementMinAcousticEigenvalue(const ElementInput& in, int directions) {
   for (const QuadraturePoint& qp : rule) {
     PointKinematics k;
     if (!Kinematics(in, qp, &k) || !(k.J > 0)) return std::nan("");
-    MaterialPointInput mp;
-    mp.F = k.F;
-    mp.activation = in.activation;
-    if (in.fibers) mp.a0 = in.fibers[&qp - rule.data()];
+    const MaterialPointInput mp = PointInput(in, k, static_cast<int>(&qp - rule.data()));
     worst = std::min(worst, CheckEllipticity(*in.material, mp, directions).min_eigenvalue);
   }
   return worst;

@@ -44,6 +44,10 @@ struct ElementInput {
   const Eigen::Vector3d* fibers = nullptr;  // one unit reference fiber per quadrature point, or null
   double activation = 0.0;                  // [0, 1]
   bool vertex_check = true;                 // Tet10: also J > 0 at the vertices (Model::tet10_vertex_check)
+  // Rate-dependent materials (IsRateDependent): node displacements at the
+  // start of the step [mm] and its size [s]; null / 0: an isometric state.
+  const Eigen::Vector3d* u_start = nullptr;
+  double dt = 0.0;
 };
 
 enum class ElementStatus {

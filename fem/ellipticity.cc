@@ -205,8 +205,8 @@ ModelEllipticity CheckModelEllipticity(const Solver& solver, const State& state,
   std::vector<double> worst(ne);
 #pragma omp parallel for schedule(dynamic, 16)
   for (int e = 0; e < ne; ++e) {
-    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes];
-    const ElementInput in = solver.assembler().MakeInput(e, state.u, act[e], X, ue);
+    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes], u0[kMaxElementNodes];
+    const ElementInput in = solver.assembler().MakeInput(e, state.u, act[e], X, ue, RateOf(state), u0);
     worst[e] = ElementMinAcousticEigenvalue(in, directions);
   }
   ModelEllipticity r;

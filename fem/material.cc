@@ -330,8 +330,14 @@ IsochoricResponse EvaluateActive(const ActiveFiber& p, const PointKinematics& k,
   if (a0.squaredNorm() == 0 || !(in.activation > 0)) return {};
   const double lam2 = a0.dot(k.C * a0);
   const double lam = std::sqrt(lam2);
-  const double T = p.law.StressFromActivation(in.activation, lam);
-  const double dT = p.law.dStressFromActivationDLambda(in.activation, lam);
+  double T = p.law.StressFromActivation(in.activation, lam);
+  double dT = p.law.dStressFromActivationDLambda(in.activation, lam);
+  if (p.force_velocity.enabled && in.dt > 0 && in.fiber_stretch_start > 0) {
+    const double rate = (lam - in.fiber_stretch_start) / in.dt;
+    const double f = p.force_velocity.Factor(rate);
+    dT = dT * f + T * p.force_velocity.dFactor(rate) / in.dt;
+    T *= f;
+  }
   const Mat3 A0 = a0 * a0.transpose();
   const double g = T / lam2;                        // S = g A0 (Kirchhoff)
   const double dg = (dT / lam2 - 2 * T / (lam2 * lam)) / lam;  // 2 dg/dC = dg A0
@@ -431,6 +437,12 @@ bool IsCoupled(const IsochoricPart& part) {
 bool HasCoupledParts(const Material& m) {
   for (const IsochoricPart& p : m.parts)
     if (IsCoupled(p)) return true;
+  return false;
+}
+
+bool IsRateDependent(const Material& m) {
+  for (const IsochoricPart& p : m.parts)
+    if (const auto* a = std::get_if<ActiveFiber>(&p); a && a->force_velocity.enabled) return true;
   return false;
 }
 
@@ -537,6 +549,7 @@ void ValidateMaterial(const Material& m) {
     } else if (const auto* p = std::get_if<ActiveFiber>(&part)) {
       try {
         p->law.Validate();
+        if (p->force_velocity.enabled) p->force_velocity.Validate();
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument("fem/material.cc: material '" + m.name + "' part " +
                                     std::to_string(i) + ": " + e.what());

@@ -39,6 +39,11 @@ struct MaterialPointInput {
   Vec3 a0 = Vec3::Zero();     // unit fiber direction in the reference configuration (zero: none)
   double activation = 0.0;    // muscle activation in [0, 1] (active laws only; not clamped,
                               // <= 0 gives no active stress, non-finite throws)
+  // Rate-dependent parts (the active fibre's force-velocity factor): the
+  // fibre stretch |F_n a0| at the start of the step and the step size [s].
+  // dt <= 0 (no step: a static evaluation) means an isometric state, r = 0.
+  double fiber_stretch_start = 0.0;
+  double dt = 0.0;
 };
 
 struct IsochoricResponse {
@@ -201,10 +206,16 @@ Lame LameFromYoungPoisson(double E, double v);
 // the other parts S : C is not zero: in a nearly incompressible body its
 // hydrostatic part T/3 is carried by the pressure. Zero for a0 = 0 or
 // activation <= 0.
+//
+// Optional force-velocity factor (HillForceVelocity, fem/active.h; off by
+// default, as in the study): T is replaced by T f(r) with the backward-
+// difference rate r = (lambda - in.fiber_stretch_start) / in.dt, and T' by
+// T' f + T f'(r) / dt (the tangent of the step's equations).
 struct ActiveFiber {
   enum class Measure { kKirchhoff, kCauchy, kKirchhoffDeviatoric };
   GwmActive law;
   Measure measure = Measure::kKirchhoff;
+  HillForceVelocity force_velocity;
 };
 
 // Volumetric energy U(J), bulk modulus K [MPa].
@@ -252,6 +263,9 @@ struct Material {
   double density = 0.0;  // [tonne/mm^3] (water: 1e-9)
 };
 bool HasCoupledParts(const Material& m);
+// True if a part of m depends on the fibre stretch rate (an active fibre with
+// force_velocity.enabled): elements then need the step's start state.
+bool IsRateDependent(const Material& m);
 
 // Isochoric response of one part / of the whole material at a point.
 IsochoricResponse Evaluate(const IsochoricPart& part, const MaterialPointInput& in);

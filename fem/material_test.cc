@@ -46,11 +46,14 @@ Vec3 RandomUnit(std::mt19937& rng) {
   return v.normalized();
 }
 
-IsochoricResponse Eval(const Material& m, const Mat3& F, const Vec3& a0, double act) {
+IsochoricResponse Eval(const Material& m, const Mat3& F, const Vec3& a0, double act,
+                       double fiber_stretch_start = 0.0, double dt = 0.0) {
   MaterialPointInput in;
   in.F = F;
   in.a0 = a0;
   in.activation = act;
+  in.fiber_stretch_start = fiber_stretch_start;
+  in.dt = dt;
   return EvaluateIsochoric(m, in);
 }
 
@@ -68,6 +71,10 @@ struct MaterialCase {
   bool has_energy = true;   // false: active stress present (no W)
   bool deviatoric = true;   // S : C = 0 and W(sF) = W(F)
   double bulk0 = 0.0;       // coupled parts: initial bulk modulus (the tangent at F = I adds bulk0 I (x) I)
+  // Rate-dependent parts (force-velocity): the fibre stretch at the start of
+  // the step and its size (dt = 0: static).
+  double fiber_stretch_start = 0.0;
+  double dt = 0.0;
 };
 
 std::ostream& operator<<(std::ostream& os, const MaterialCase& c) { return os << c.name; }
@@ -137,6 +144,23 @@ std::vector<MaterialCase> AllCases() {
     ActiveFiber d = k;
     d.measure = ActiveFiber::Measure::kKirchhoffDeviatoric;
     c.push_back({"ActiveKirchhoffDeviatoric", One("act", d), a0, 0.9, false, false});
+    // Hill's force-velocity factor: from a start stretch of 1.05 over 50 ms the
+    // deformations below shorten and lengthen the fibre at up to ~6 /s (both
+    // branches of f, x = r / v_max within (-0.6, 0.6)).
+    ActiveFiber kv = k;
+    kv.force_velocity.enabled = true;
+    c.push_back({"ActiveKirchhoffForceVelocity", One("act", kv), a0, 0.8, false, false, 0.0, 1.05, 0.05});
+    ActiveFiber cv = s;
+    cv.force_velocity = kv.force_velocity;
+    c.push_back({"ActiveCauchyForceVelocity", One("act", cv), a0, 1.0, false, false, 0.0, 0.95, 0.02});
+    ActiveFiber dv = d;
+    dv.force_velocity = kv.force_velocity;
+    dv.force_velocity.eccentric_max = 1.8;
+    c.push_back({"ActiveKirchhoffDeviatoricForceVelocity", One("act", dv), a0, 0.9, false, false, 0.0, 1.0, 0.1});
+    Material mv = MusclePreset(0.3);
+    for (IsochoricPart& part : mv.parts)
+      if (auto* a = std::get_if<ActiveFiber>(&part)) a->force_velocity.enabled = true;
+    c.push_back({"MusclePresetActiveForceVelocity", mv, a0, 0.7, false, false, 0.0, 1.1, 0.025});
   }
   return c;
 }
@@ -175,7 +199,8 @@ class MaterialConformance : public ::testing::TestWithParam<MaterialCase> {
     return std::abs(i4 - 1) < 1e-3 || std::abs(a0.dot(C * a0) - 1) < 1e-3;
   }
   IsochoricResponse At(const Mat3& F) const {
-    return Eval(GetParam().material, F, GetParam().a0, GetParam().activation);
+    const MaterialCase& c = GetParam();
+    return Eval(c.material, F, c.a0, c.activation, c.fiber_stretch_start, c.dt);
   }
 };
 
@@ -188,6 +213,8 @@ TEST_P(MaterialConformance, ZeroStressAtIdentity) {
     MaterialPointInput in;
     in.a0 = GetParam().a0;
     in.activation = GetParam().activation;
+    in.fiber_stretch_start = GetParam().fiber_stretch_start;
+    in.dt = GetParam().dt;
     const Material& m = GetParam().material;
     EXPECT_LT(EvaluateIsochoric(m, in, PartSelection::kIsotropicMatrix).S.norm(), 1e-15);
     EXPECT_LT(EvaluateIsochoric(m, in, PartSelection::kPassiveFibers).S.norm(), 1e-15);
@@ -196,7 +223,10 @@ TEST_P(MaterialConformance, ZeroStressAtIdentity) {
     double T1 = 0;
     for (const auto& part : m.parts) {
       if (const auto* act = std::get_if<ActiveFiber>(&part)) {
-        T1 += act->law.StressFromActivation(in.activation, 1.0);
+        const double f = act->force_velocity.enabled && in.dt > 0
+                             ? act->force_velocity.Factor((1.0 - in.fiber_stretch_start) / in.dt)
+                             : 1.0;
+        T1 += act->law.StressFromActivation(in.activation, 1.0) * f;
       }
     }
     ASSERT_GT(T1, 0);

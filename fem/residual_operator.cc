@@ -173,7 +173,7 @@ AssemblyStatus ResidualOperator::Assemble(const Eigen::VectorXd& u, const StepLo
     }
     if (assembler_.ExtendPattern(pairs)) ++pattern_version_;
   }
-  AssemblyStatus as = assembler_.Assemble(u, loads.element_activation, f_int, K);
+  AssemblyStatus as = assembler_.Assemble(u, loads.element_activation, f_int, K, StepRate{loads.u_start, loads.dt});
   if (as.ok) {
     SparseBlockSink sink(assembler_, K);
     double ce = 0;

@@ -46,6 +46,11 @@ struct StepLoads {
   Eigen::VectorXd u_prescribed;            // prescribed value of constrained dofs [mm], NaN on free dofs
   std::vector<double> region_activation;   // applied activation per region [-]
   std::vector<double> element_activation;  // the same per element
+  // The step's start, for rate-dependent materials (fem/assembler.h
+  // StepRate): displacement at the start of the step (not owned; null: none)
+  // and the step size [s]. Solver::Step sets them.
+  const Eigen::VectorXd* u_start = nullptr;
+  double dt = 0.0;
 };
 
 class ResidualOperator {

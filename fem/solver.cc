@@ -31,7 +31,9 @@ std::vector<double> Solver::AppliedElementActivation(const State& state) const {
 
 StepReport Solver::Step(State* state, double dt, const StepInputs& inputs) {
   const double t1 = state->time + dt;
-  const StepLoads loads = op_.Loads(t1, inputs);
+  StepLoads loads = op_.Loads(t1, inputs);
+  loads.u_start = &state->u;  // unchanged until the step is committed
+  loads.dt = dt;
   ti_.Begin(*state, dt);
   // Predictor.
   Eigen::VectorXd u = state->u;
@@ -115,7 +117,8 @@ bool Solver::InitialAcceleration(State* state, std::string* why) {
   const std::vector<char>& constrained = op_.constrained();
   const StepLoads loads = op_.Loads(state->time, {});
   Eigen::VectorXd f_int;
-  const AssemblyStatus as = op_.assembler().Assemble(state->u, loads.element_activation, &f_int, nullptr);
+  const AssemblyStatus as = op_.assembler().Assemble(state->u, loads.element_activation, &f_int, nullptr,
+                                                    RateOf(*state));
   if (!as.ok) {
     *why = "initial state has an inverted element " + std::to_string(as.element + 1);
     return false;

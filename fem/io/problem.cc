@@ -330,10 +330,14 @@ class CosimParser {
       mat.density = x_.Num(me, "density", mat.density);
       if (mat.density < 0) x_.Fail(me, "attribute 'density': must be >= 0");
       x_.CheckChildren(me, {"neo_hookean", "mooney_rivlin", "yeoh", "ogden", "hgo_fiber",
-                            "active_fiber", "volumetric"});
+                            "active_fiber", "volumetric", "force_velocity"});
+      const XMLElement* fv_elem = nullptr;
       for (const XMLElement* pe = me->FirstChildElement(); pe; pe = pe->NextSiblingElement()) {
         const std::string kind = pe->Name();
-        if (kind == "volumetric") {
+        if (kind == "force_velocity") {
+          if (fv_elem) x_.Fail(pe, "material '" + name + "' has two <force_velocity> elements");
+          fv_elem = pe;
+        } else if (kind == "volumetric") {
           x_.CheckAttributes(pe, {"K", "form"});
           mat.volumetric.K = x_.Num(pe, "K");
           if (!(mat.volumetric.K > 0)) x_.Fail(pe, "attribute 'K': bulk modulus must be > 0");
@@ -348,6 +352,7 @@ class CosimParser {
         }
       }
       if (mat.parts.empty()) x_.Fail(me, "material '" + name + "' has no isochoric part");
+      if (fv_elem) ApplyForceVelocity(fv_elem, name, &mat);
       if (!has_volumetric)
         x_.Fail(me, "material '" + name + "' needs <volumetric K=\"...\"> (bulk modulus, MPa)");
       try {
@@ -360,6 +365,27 @@ class CosimParser {
       p_.model.materials.push_back(mat);
     }
     if (p_.model.materials.empty()) x_.Fail(mats, "no <material> defined");
+  }
+
+  // <force_velocity v_max="10" curvature="0.25" eccentric_max="1.5"/>: Hill's
+  // force-velocity factor on every active fibre part of the material.
+  void ApplyForceVelocity(const XMLElement* pe, const std::string& name, Material* mat) {
+    x_.CheckAttributes(pe, {"v_max", "curvature", "eccentric_max"});
+    HillForceVelocity fv;
+    fv.enabled = true;
+    fv.v_max = x_.Num(pe, "v_max", fv.v_max);
+    fv.curvature = x_.Num(pe, "curvature", fv.curvature);
+    fv.eccentric_max = x_.Num(pe, "eccentric_max", fv.eccentric_max);
+    try {
+      fv.Validate();
+    } catch (const std::exception& ex) {
+      x_.Fail(pe, ex.what());
+    }
+    int applied = 0;
+    for (IsochoricPart& part : mat->parts)
+      if (auto* a = std::get_if<ActiveFiber>(&part)) a->force_velocity = fv, ++applied;
+    if (applied == 0)
+      x_.Fail(pe, "material '" + name + "' has no active fibre part for <force_velocity> to act on");
   }
 
   IsochoricPart ParsePart(const XMLElement* pe) {

@@ -29,8 +29,8 @@ std::vector<ElementFields> AllElementFields(const Solver& solver, const State& s
   std::vector<ElementFields> out(ne);
 #pragma omp parallel for schedule(static)
   for (int e = 0; e < ne; ++e) {
-    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes];
-    const ElementInput in = solver.assembler().MakeInput(e, state.u, act[e], X, ue);
+    Eigen::Vector3d X[kMaxElementNodes], ue[kMaxElementNodes], u0[kMaxElementNodes];
+    const ElementInput in = solver.assembler().MakeInput(e, state.u, act[e], X, ue, RateOf(state), u0);
     out[e] = ComputeElementFields(in);
   }
   return out;

@@ -266,6 +266,38 @@ TEST(CosimProblemErrorTest, BadOgdenConventionOnAPresetIsNamed) {
   EXPECT_NE(e2.find("only applies to preset"), std::string::npos) << e2;
 }
 
+TEST(CosimProblemTest, ForceVelocityIsReadOntoTheActiveFibre) {
+  const std::string mat = "<material name=\"m\"><neo_hookean mu=\"1\"/><volumetric K=\"100\"/></material>";
+  const std::string good = Replace(kGood, "</materials>", "</materials><fibers uniform=\"0 0 1\"/>");
+  const Problem p = ParseCosimProblem(
+      Replace(good, mat,
+              "<material name=\"m\" preset=\"muscle\"><force_velocity v_max=\"8\" eccentric_max=\"1.8\"/></material>"),
+      "test.xml", "");
+  bool found = false;
+  for (const auto& part : p.model.materials[0].parts)
+    if (const auto* a = std::get_if<ActiveFiber>(&part)) {
+      found = true;
+      EXPECT_TRUE(a->force_velocity.enabled);
+      EXPECT_DOUBLE_EQ(a->force_velocity.v_max, 8.0);
+      EXPECT_DOUBLE_EQ(a->force_velocity.curvature, 0.25);  // default
+      EXPECT_DOUBLE_EQ(a->force_velocity.eccentric_max, 1.8);
+    }
+  EXPECT_TRUE(found);
+  EXPECT_TRUE(IsRateDependent(p.model.materials[0]));
+  EXPECT_FALSE(IsRateDependent(ParseCosimProblem(kGood, "test.xml", "").model.materials[0]));
+  // Errors: no active part to act on, a bad value, two of them.
+  std::string e = ErrorOf(Replace(good, mat,
+                                  "<material name=\"m\"><neo_hookean mu=\"1\"/><volumetric K=\"100\"/>"
+                                  "<force_velocity/></material>"));
+  EXPECT_NE(e.find("test.xml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("no active fibre part"), std::string::npos) << e;
+  e = ErrorOf(Replace(good, mat, "<material name=\"m\" preset=\"muscle\"><force_velocity v_max=\"-1\"/></material>"));
+  EXPECT_NE(e.find("v_max"), std::string::npos) << e;
+  e = ErrorOf(Replace(good, mat,
+                      "<material name=\"m\" preset=\"muscle\"><force_velocity/><force_velocity/></material>"));
+  EXPECT_NE(e.find("two <force_velocity>"), std::string::npos) << e;
+}
+
 TEST(CosimProblemErrorTest, UnknownMaterialNamesTheLineAndTheName) {
   const std::string t = Replace(
       kGood, "  <load_curves>",
