@@ -20,7 +20,7 @@ namespace cosim::cli {
 namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
-               "usage: cosim trial run FILE --out DIR [--passive] [--isometric A [--at-reference]] [--max-steps N]\n"
+               "usage: cosim trial run FILE --out DIR [--passive] [--isometric A [--at-reference] [--hold S]] [--max-steps N]\n"
                "                          [--threads N] [--quiet] [--verbose] [--dry-run]\n"
                "                          [--checkpoint N] [--resume DIR]\n"
                "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
@@ -32,6 +32,8 @@ void Usage(std::FILE* to) {
                "                 in [0, 1] and held (the study's activation sweep)\n"
                "  --at-reference with --isometric: at the model's reference pose q_ref instead\n"
                "                 (no positioning motion)\n"
+               "  --hold S       with --isometric: hold the activation S seconds after its ramp\n"
+               "                 (default: as long as the ramp, the cycle's positioning time)\n"
                "  --max-steps N  stop after N steps of the cycle\n"
                "  --no-contact   without the problem's contact pairs (muscles may pass through\n"
                "                 the bones; the bones still move and are written)\n"
@@ -144,6 +146,9 @@ int TrialCommand(const Args& args) {
         o.isometric_activation = v;
       } else if (a == "--at-reference") {
         o.at_reference = true;
+      } else if (a == "--hold") {
+        o.isometric_hold = ParseFiniteNumber(a, value());
+        if (!(o.isometric_hold >= 0)) throw std::invalid_argument("--hold: must be >= 0 seconds");
       } else if (a == "--max-steps") {
         o.max_steps = static_cast<int>(ParseFiniteNumber(a, value()));
       } else if (a == "--threads") {
@@ -179,6 +184,8 @@ int TrialCommand(const Args& args) {
     } else if (o.allow_changes) {
       throw std::invalid_argument("--allow-changes goes with --resume DIR");
     }
+    if (o.isometric_hold >= 0 && !o.isometric_activation)
+      throw std::invalid_argument("--hold goes with --isometric A");
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "cosim trial: %s\n", e.what());
     return 2;

@@ -797,7 +797,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   const int n_pos = std::max(1, static_cast<int>(std::ceil(spec.cycle.positioning / spec.dt - 1e-9)));
   std::vector<double> times;
   for (int k = 1; k <= n_pos; ++k) times.push_back(t_pos + spec.cycle.positioning * k / n_pos);
-  const double t_end = isometric ? t_cycle + 2 * spec.cycle.positioning : cyc.end;
+  const double hold = opt.isometric_hold >= 0 ? opt.isometric_hold : spec.cycle.positioning;
+  const double t_end = isometric ? t_cycle + spec.cycle.positioning + hold : cyc.end;
   const int n_cyc = std::max(1, static_cast<int>(std::ceil((t_end - t_cycle) / spec.dt - 1e-9)));
   for (int k = 1; k <= n_cyc; ++k) times.push_back(t_cycle + (t_end - t_cycle) * k / n_cyc);
   res.simulated_s = t_end - t_cycle;
@@ -815,6 +816,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   optstr << "passive=" << opt.passive << " isometric="
          << (opt.isometric_activation ? Fmt(*opt.isometric_activation, 17) : std::string("none"))
          << " at_reference=" << opt.at_reference << " no_contact=" << opt.no_contact;
+  if (isometric && opt.isometric_hold >= 0) optstr << " hold=" << Fmt(opt.isometric_hold, 17);
   const std::string fingerprint = fem::io::FingerprintFiles({spec.source, spec.problem});
   const std::vector<std::string> trial_outputs = {"muscles.csv", "fiber_stretch.csv", "lines_of_action.csv",
                                                   "bone_motions.csv"};

@@ -52,6 +52,9 @@ struct TrialRunOptions {
   // With isometric_activation: hold the model's reference pose q_ref instead of moving to the
   // cycle's first pose (no positioning motion: the study's activation sweep at a fixed pose).
   bool at_reference = false;
+  // With isometric_activation: how long the activation is held after its ramp [s]
+  // (the ramp takes the cycle's positioning time); < 0: as long as the ramp.
+  double isometric_hold = -1.0;
   int threads = 0;
   bool quiet = false;
   bool verbose = false;          // every FE attempt's residual history

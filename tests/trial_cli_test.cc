@@ -210,6 +210,11 @@ TEST(TrialCliTest, KilledCoSimulationResumesToTheUninterruptedResultBitwise) {
   // --allow-changes is for --resume only.
   EXPECT_EQ(Shell(cmd + " --allow-changes --out " + scratch / "x" + " > " + scratch / "ac.log" + " 2>&1"), 2);
   EXPECT_NE(Slurp(scratch / "ac.log").find("--allow-changes goes with --resume DIR"), std::string::npos);
+  // --hold is for --isometric only.
+  EXPECT_EQ(Shell(std::string(COSIM_EXE) + " trial run " + COSIM_SOURCE_DIR + "/examples/box_lift/box_lift.xml --hold 0.5 --out " +
+                  scratch / "x" + " > " + scratch / "hold.log" + " 2>&1"),
+            2);
+  EXPECT_NE(Slurp(scratch / "hold.log").find("--hold goes with --isometric A"), std::string::npos);
   // Other options than the run had: refused with what to give.
   const std::string log = scratch / "other.log";
   EXPECT_EQ(Shell(cmd + " --passive --resume " + scratch / "chain0" + " > " + log + " 2>&1"), 1);
