@@ -559,6 +559,41 @@ void Regions(Build& b) {
     const int belly = id_of(mc.name + "_belly"), tendon = id_of(mc.name + "_tendon");
     for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e)
       region[e] = b.potential_elem[m][e - b.elem_range[m].first] >= phi_t ? tendon : belly;
+    // A belly element with a node on the insertion attaches muscle fibres straight to the
+    // humerus, bypassing the tendon: it is tendon (the tendon region's edge meets the bone).
+    const std::set<int> ins(b.insertion[m].begin(), b.insertion[m].end());
+    int to_tendon = 0;
+    for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
+      if (region[e] != belly) continue;
+      for (int v : b.mesh.Element(e))
+        if (ins.count(v)) {
+          region[e] = tendon;
+          ++to_tendon;
+          break;
+        }
+    }
+    if (to_tendon > 0)
+      b.notes.push_back(mc.name + ": " + std::to_string(to_tendon) +
+                        " belly elements with a node on the insertion made tendon");
+    if (mc.origin_aponeurosis) {
+      // A tendinous origin: the element layer on the origin attachment is aponeurosis. A rigid
+      // attachment concentrates strain in the elements at its edge; in muscle past the fibre
+      // law's stress peak (k2 < 0, stretch 1.66) such an element ruptures alone.
+      const std::set<int> org(b.origin[m].begin(), b.origin[m].end());
+      const int apo = id_of(mc.name + "_aponeurosis");
+      int n = 0;
+      for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
+        if (region[e] != belly) continue;
+        for (int v : b.mesh.Element(e))
+          if (org.count(v)) {
+            region[e] = apo;
+            ++n;
+            break;
+          }
+      }
+      b.notes.push_back(mc.name + ": origin aponeurosis of " + std::to_string(n) +
+                        " elements (every belly element with a node on the origin)");
+    }
   }
   for (const FusionConfig& f : b.c.fusions) {
     const int fid = id_of(f.name);
@@ -650,7 +685,7 @@ void Summaries(Build& b) {
       const double vol = CurvedVolume(b.mesh, e);
       sm.fe_volume += vol;
       const std::string& rn = b.mesh.region_names[b.mesh.element_region[e]];
-      if (rn != mc.name + "_belly") {
+      if (rn != mc.name + "_belly" && rn != mc.name + "_aponeurosis") {
         sm.tendon_volume += vol;
         const auto el = b.mesh.Element(e);
         for (int i = 0; i < 4; ++i)
@@ -767,10 +802,20 @@ void WriteProblem(const Build& b, const std::string& dir, const std::string& bas
     << "    <material name=\"tendon_isotropic\" density=\"1.12e-9\">\n"
     << "      <ogden mu=\"0.1522 0.3846 0.376 -2e-3\" alpha=\"2 -2 4 -4\" convention=\"" << b.c.ogden_convention
     << "\"/>\n"
-    << "      <volumetric K=\"520\" form=\"log\"/>\n    </material>\n  </materials>\n  <regions>\n";
+    << "      <volumetric K=\"520\" form=\"log\"/>\n    </material>\n";
+  auto ends_with = [](const std::string& s, const std::string& suffix) {
+    return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  bool any_aponeurosis = false;
+  for (const auto& rn : b.mesh.region_names) any_aponeurosis = any_aponeurosis || ends_with(rn, "_aponeurosis");
+  if (any_aponeurosis)
+    x << "    <!-- tendinous origins (origin_tissue=\"aponeurosis\"): Table 1's Yeoh aponeurosis -->\n"
+      << "    <material name=\"aponeurosis\" preset=\"aponeurosis\" density=\"1.12e-9\"/>\n";
+  x << "  </materials>\n  <regions>\n";
   for (const auto& rn : b.mesh.region_names) {
     std::string mat = "muscle";
-    if (rn.size() > 7 && rn.compare(rn.size() - 7, 7, "_tendon") == 0) mat = "tendon";
+    if (ends_with(rn, "_tendon")) mat = "tendon";
+    if (ends_with(rn, "_aponeurosis")) mat = "aponeurosis";
     for (const auto& f : b.c.fusions)
       if (f.name == rn) mat = "tendon_isotropic";
     x << "    <region name=\"" << rn << "\" material=\"" << mat << "\"/>\n";

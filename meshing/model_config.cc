@@ -131,7 +131,8 @@ ModelConfig ReadModelConfig(const std::string& path) {
   }
   for (const XMLElement* m = root->FirstChildElement("muscle"); m; m = m->NextSiblingElement("muscle")) {
     x.CheckAttributes(m, {"name", "origin", "insertion", "paths", "das3_paths", "tendon_length", "tendon_source",
-                          "attachment_radius", "insertion_radius", "published_volume", "published_source", "optional"});
+                          "attachment_radius", "insertion_radius", "published_volume", "published_source", "optional",
+                          "origin_tissue"});
     x.CheckChildren(m, {"part"});
     MuscleConfig mc;
     mc.name = x.Str(m, "name");
@@ -151,6 +152,9 @@ ModelConfig ReadModelConfig(const std::string& path) {
     mc.published_volume = x.Num(m, "published_volume", 0.0) * 1000.0;  // cm^3 -> mm^3
     mc.published_source = x.Str(m, "published_source", "");
     mc.optional = x.Bool(m, "optional", false);
+    const std::string tissue = x.Str(m, "origin_tissue", "fleshy");
+    if (tissue == "aponeurosis") mc.origin_aponeurosis = true;
+    else if (tissue != "fleshy") x.Fail(m, "attribute 'origin_tissue': '" + tissue + "' is not fleshy or aponeurosis");
     if (mc.tendon_length < 0) x.Fail(m, "attribute 'tendon_length': negative");
     for (const XMLElement* p = m->FirstChildElement("part"); p; p = p->NextSiblingElement("part")) {
       x.CheckAttributes(p, {"file", "units"});

@@ -40,6 +40,11 @@ struct MuscleConfig {
   double published_volume = 0;             // [mm^3], 0 = none
   std::string published_source;
   bool optional = false;
+  // origin_tissue="aponeurosis": the belly elements touching the origin attachment
+  // (any node on it) form an aponeurosis region <name>_aponeurosis with the
+  // study's Yeoh aponeurosis material (isotropic, no fibre, no activation):
+  // a muscle that arises by tendinous fibres. Default: fleshy.
+  bool origin_aponeurosis = false;
 };
 
 struct ResolutionConfig {

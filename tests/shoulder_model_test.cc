@@ -211,6 +211,37 @@ void FusionZoneAndAttachmentAreas(const Built& b) {
       for (int o : org->second) nearest = std::min(nearest, (mesh.nodes[i] - mesh.nodes[o]).norm());
     EXPECT_GE(nearest, mc.tendon_length) << mc.name << ": origin and insertion sets " << nearest << " mm apart";
   }
+  // Region rules at the attachments: no belly element has a node on its insertion (the
+  // tendon meets the bone); a muscle with origin_tissue="aponeurosis" has no belly element
+  // on its origin and every element of its aponeurosis region is on it; a fleshy one has
+  // no aponeurosis region.
+  auto region_id = [&](const std::string& n) {
+    for (size_t r = 0; r < mesh.region_names.size(); ++r)
+      if (mesh.region_names[r] == n) return static_cast<int>(r);
+    return -1;
+  };
+  for (const meshing::MuscleConfig& mc : c.muscles) {
+    const std::set<int> ins(mesh.node_sets.at(mc.name + "_insertion").begin(), mesh.node_sets.at(mc.name + "_insertion").end());
+    const std::set<int> org(mesh.node_sets.at(mc.name + "_origin").begin(), mesh.node_sets.at(mc.name + "_origin").end());
+    const int belly = region_id(mc.name + "_belly"), apo = region_id(mc.name + "_aponeurosis");
+    ASSERT_GE(belly, 0) << mc.name;
+    EXPECT_EQ(apo >= 0, mc.origin_aponeurosis) << mc.name;
+    int belly_on_insertion = 0, belly_on_origin = 0, apo_elements = 0, apo_off_origin = 0;
+    for (int e : mtus.at(mc.name)) {
+      bool on_ins = false, on_org = false;
+      for (int v : mesh.Element(e)) on_ins = on_ins || ins.count(v), on_org = on_org || org.count(v);
+      if (mesh.element_region[e] == belly) belly_on_insertion += on_ins, belly_on_origin += on_org;
+      if (mesh.element_region[e] == apo) ++apo_elements, apo_off_origin += !on_org;
+    }
+    EXPECT_EQ(belly_on_insertion, 0) << mc.name;
+    if (mc.origin_aponeurosis) {
+      EXPECT_EQ(belly_on_origin, 0) << mc.name;
+      EXPECT_GT(apo_elements, 0) << mc.name;
+      EXPECT_EQ(apo_off_origin, 0) << mc.name;
+    } else {
+      EXPECT_GT(belly_on_origin, 0) << mc.name << " (a fleshy origin: belly elements on the bone)";
+    }
+  }
 }
 
 // Ray parity along +z against a closed triangle surface.
@@ -354,6 +385,21 @@ TEST(ShoulderModelInput, BadInputNamesTheFile) {
     ADD_FAILURE() << "no error";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_muscle.obj"), std::string::npos) << e.what();
+  }
+  // An unknown origin tissue is named with the file and line.
+  {
+    std::string bad = test::Slurp(kModelDir + "/shoulder_model.xml");
+    const std::string t = "origin_tissue=\"aponeurosis\"\n";  // the attribute, not the comment
+    ASSERT_NE(bad.find(t), std::string::npos);
+    bad.replace(bad.find(t), t.size(), "origin_tissue=\"bony\"\n");
+    std::ofstream(d + "/tissue.xml") << bad;
+  }
+  try {
+    meshing::ReadModelConfig(d + "/tissue.xml");
+    ADD_FAILURE() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("tissue.xml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'bony' is not fleshy or aponeurosis"), std::string::npos) << e.what();
   }
   // An open surface (a cube missing a face) cannot be repaired by an inside test.
   {

@@ -49,8 +49,15 @@
        (Holzbaur et al. 2007, J Biomech 40:742; mean of the range quoted); subscapularis 76-106 cm^3
        (Jun et al. 2019, Clin Shoulder Elb 22:3). No published volume is given here for supraspinatus and
        infraspinatus (none at hand that could be cited exactly). -->
+  <!-- origin_tissue="aponeurosis" (deltoid): the element layer on its origin along the clavicle,
+       acromion and scapular spine is aponeurosis (Table 1's Yeoh law), a tendinous origin.
+       ASSUMPTION, made for the mechanics: the rigid origin concentrates strain in the elements at
+       its edge, and in muscle tissue those pass the k2 < 0 fibre law's stress peak (stretch 1.66)
+       and rupture one element alone (the box lift and the 100 % activation sweep stopped there).
+       The rotator cuff muscles arise fleshy from their fossae (default origin_tissue="fleshy"). -->
   <muscle name="deltoid" origin="clavicle scapula" insertion="humerus" paths="DELT1 DELT2 DELT3" das3_paths="delt_clav* delt_scap*"
           tendon_length="20" tendon_source="assumption: short external tendon on the deltoid tuberosity"
+          origin_tissue="aponeurosis"
           attachment_radius="30" published_volume="445" published_source="Holzbaur et al. 2007 (217-673 cm^3)">
     <part file="surfaces/deltoid_clavicular_r.obj"/>
     <part file="surfaces/deltoid_acromial_r.obj"/>

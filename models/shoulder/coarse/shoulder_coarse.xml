@@ -42,10 +42,13 @@
       <ogden mu="0.1522 0.3846 0.376 -2e-3" alpha="2 -2 4 -4" convention="febio"/>
       <volumetric K="520" form="log"/>
     </material>
+    <!-- tendinous origins (origin_tissue="aponeurosis"): Table 1's Yeoh aponeurosis -->
+    <material name="aponeurosis" preset="aponeurosis" density="1.12e-9"/>
   </materials>
   <regions>
     <region name="deltoid_belly" material="muscle"/>
     <region name="deltoid_tendon" material="tendon"/>
+    <region name="deltoid_aponeurosis" material="aponeurosis"/>
     <region name="supraspinatus_belly" material="muscle"/>
     <region name="supraspinatus_tendon" material="tendon"/>
     <region name="infraspinatus_belly" material="muscle"/>
