@@ -23,7 +23,8 @@ TEST(TrialFile, GlobMatchesStarsAnywhere) {
 }
 
 TEST(TrialFile, ShippedExamplesParse) {
-  for (const char* f : {"/examples/box_lift/box_lift.xml", "/examples/propulsion/propulsion.xml"}) {
+  for (const char* f : {"/examples/box_lift/box_lift.xml", "/examples/box_lift/box_lift_fv.xml",
+                        "/examples/propulsion/propulsion.xml"}) {
     SCOPED_TRACE(f);
     const TrialSpec s = ReadTrialFile(std::string(COSIM_SOURCE_DIR) + f);
     EXPECT_EQ(s.emg.muscles.size(), 4u);
@@ -32,6 +33,8 @@ TEST(TrialFile, ShippedExamplesParse) {
     EXPECT_EQ(s.solver.newton.method, fem::NonlinearMethod::kBfgs);
     EXPECT_DOUBLE_EQ(s.solver.newton.tol.residual_tol, 1e-5);
   }
+  EXPECT_FALSE(ReadTrialFile(std::string(COSIM_SOURCE_DIR) + "/examples/box_lift/box_lift.xml").force_velocity);
+  EXPECT_TRUE(ReadTrialFile(std::string(COSIM_SOURCE_DIR) + "/examples/box_lift/box_lift_fv.xml").force_velocity);
   const TrialSpec p = ReadTrialFile(std::string(COSIM_SOURCE_DIR) + "/examples/propulsion/propulsion.xml");
   EXPECT_EQ(p.emg.synthesize, "mulroy1996");
   EXPECT_EQ(p.cycle.source, CycleSpec::Source::kMarker);
