@@ -11,6 +11,9 @@
 #    Table 1's Ogden numbers read classically and as FEBio coefficients, after
 #    a strong-ellipticity check of both readings (cosim material check).
 # 4. The study's transverse-loading experiment (coarse).
+# 5. The shoulder trials up to the FE model (skeleton, cycle, EMG), with their reports.
+# 6. The co-simulation on the coarse shoulder model: the isometric activation sweep
+#    at q_ref, 50 % against 0 %, with the report's comparison.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -99,7 +102,7 @@ if run_experiment examples/transverse/transverse_coarse.xml "$out/transverse" "$
 fi
 say ""
 say "== 5. The shoulder trials up to the FE model (skeleton, cycle, EMG; cosim trial run --dry-run)"
-say "   (the FE cycle with contact does not run yet, and without it takes about an hour here: coupling/TRIAL_FORMAT.md, Status)"
+say "   (a whole FE cycle does not run yet on the coarse model: coupling/TRIAL_FORMAT.md, Status)"
 for trial in box_lift propulsion; do
   if "$cosim" trial run examples/$trial/$trial.xml --out "$out/$trial" --dry-run --quiet > "$out/$trial.log" 2>&1; then
     grep -E "cycle|scale '|IK " "$out/$trial/summary.txt" | sed 's/^/   /' | tee -a "$summary"
@@ -113,5 +116,27 @@ for trial in box_lift propulsion; do
     say "   $trial: FAILED (see $out/$trial.log)"; exit 1
   fi
 done
+say ""
+say "== 6. The co-simulation on the coarse shoulder model: the study's isometric activation sweep at q_ref"
+say "   (box_lift_fv.xml: Wu skeleton, its reference pose, Hill force-velocity; every muscle ramped to 50 %"
+say "   in 0.1 s and held 0.5 s, with muscle-bone and muscle-muscle contact; against the same at 0 %)"
+iso_ok=1
+for A in 0 0.5; do
+  if ! "$cosim" trial run examples/box_lift/box_lift_fv.xml --out "$out/isometric_$A" --isometric "$A" --at-reference \
+       --hold 0.5 --quiet > "$out/isometric_$A.log" 2>&1; then
+    say "   isometric $A: FAILED (see $out/isometric_$A.log)"; iso_ok=0
+  fi
+done
+if [ "$iso_ok" = 1 ]; then
+  head -n 1 "$out/isometric_0.5/summary.txt" | sed 's/^/   /' | tee -a "$summary"
+  if "$cosim" trial report "$out/isometric_0.5" --compare "$out/isometric_0" >> "$out/isometric_0.5.log" 2>&1; then
+    say "   report with the comparison against 0 % (lines of action, envelopes, stresses): $out/isometric_0.5/report/report.html"
+    say "   (the study: up to 5 mm between lines of action at high activation; examples/README.md has the sweep 0-100 %)"
+  else
+    say "   report FAILED (see $out/isometric_0.5.log)"; exit 1
+  fi
+else
+  exit 1
+fi
 say ""
 say "Results are in $out (summary: $summary)."
