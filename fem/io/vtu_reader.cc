@@ -35,56 +35,6 @@ bool LookupType(const std::string& t, TypeDesc* d) {
   return true;
 }
 
-double DecodeValue(const char* p, const TypeDesc& t, bool swap) {
-  unsigned char b[8];
-  std::memcpy(b, p, t.size);
-  if (swap) std::reverse(b, b + t.size);
-  switch (t.size) {
-    case 1:
-      return t.is_signed ? static_cast<double>(static_cast<int8_t>(b[0])) : b[0];
-    case 2: {
-      if (t.is_signed) {
-        int16_t v;
-        std::memcpy(&v, b, 2);
-        return v;
-      }
-      uint16_t v;
-      std::memcpy(&v, b, 2);
-      return v;
-    }
-    case 4: {
-      if (t.is_float) {
-        float v;
-        std::memcpy(&v, b, 4);
-        return v;
-      }
-      if (t.is_signed) {
-        int32_t v;
-        std::memcpy(&v, b, 4);
-        return v;
-      }
-      uint32_t v;
-      std::memcpy(&v, b, 4);
-      return v;
-    }
-    default: {
-      if (t.is_float) {
-        double v;
-        std::memcpy(&v, b, 8);
-        return v;
-      }
-      if (t.is_signed) {
-        int64_t v;
-        std::memcpy(&v, b, 8);
-        return static_cast<double>(v);
-      }
-      uint64_t v;
-      std::memcpy(&v, b, 8);
-      return static_cast<double>(v);
-    }
-  }
-}
-
 template <typename T>
 void DecodeAs(std::string_view raw, bool swap, std::vector<double>* out) {
   const size_t n = raw.size() / sizeof(T);
@@ -134,9 +84,20 @@ class VtuParser {
   std::vector<double> ReadArray(const XMLElement* da, int* components);
   std::string Payload(const XMLElement* da, const std::string& format, size_t nbytes);
   std::string_view DecodeBinary(const XMLElement* da, const std::string& format, std::string* owned);
+  // A header word (UInt32 or UInt64) read as the integer it is: not through a
+  // double, which rounds above 2^53 and cannot hold 2^64 - 1 (a damaged size).
   uint64_t Header(const std::string& p, size_t i) const {
-    return static_cast<uint64_t>(DecodeValue(p.data() + i * header_size_,
-                                             TypeDesc{header_size_, false, false}, swap_));
+    unsigned char b[8];
+    std::memcpy(b, p.data() + i * header_size_, header_size_);
+    if (swap_) std::reverse(b, b + header_size_);
+    if (header_size_ == 8) {
+      uint64_t v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
+    uint32_t v;
+    std::memcpy(&v, b, 4);
+    return v;
   }
 
   std::string_view bytes_;
@@ -219,12 +180,20 @@ std::string_view VtuParser::DecodeBinary(const XMLElement* da, const std::string
   const uint64_t last = Header(h3, 2);
   if (nb > bytes_.size()) Fail(da, "compressed header claims " + std::to_string(nb) + " blocks");
   if (nb > 0 && block == 0) Fail(da, "compressed header has block size 0");
+  // Each size on its own first: their products and sums must not wrap around.
+  if (block > limit || last > limit)
+    Fail(da, "compressed header claims blocks of " + std::to_string(std::max(block, last)) +
+                 " bytes, more than the file can inflate to");
   const uint64_t total = nb == 0 ? 0 : (nb - 1) * block + (last == 0 ? block : last);
   if (total > limit || last > block) Fail(da, "compressed header sizes are inconsistent");
   const std::string hfull = Payload(da, format, (3 + nb) * hs);
   uint64_t csum = 0;
-  for (uint64_t i = 0; i < nb; ++i) csum += Header(hfull, 3 + i);
-  if (csum > limit) Fail(da, "compressed block sizes exceed the file size");
+  for (uint64_t i = 0; i < nb; ++i) {
+    const uint64_t c = Header(hfull, 3 + i);
+    if (c > limit) Fail(da, "compressed block " + std::to_string(i + 1) + " claims " + std::to_string(c) + " bytes");
+    csum += c;
+    if (csum > limit) Fail(da, "compressed block sizes exceed the file size");
+  }
   const std::string p = Payload(da, format, (3 + nb) * hs + csum);
   std::string& out = *owned;
   out.clear();

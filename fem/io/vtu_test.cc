@@ -1,5 +1,6 @@
 // VTU reader tests on files written by VTK 9.1 itself (testdata/make_vtk_files.py),
 // and writer round trips.
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -171,6 +172,32 @@ TEST(VtuReaderTest, TruncatedOrCorruptBinaryIsRejected) {
   b[text + 5] = '*';
   const std::string m2 = MeshErrorOf([&] { ParseVtu(b, "b.vtu"); });
   EXPECT_NE(m2.find("invalid base64 data at character"), std::string::npos) << m2;
+}
+
+// Header words near 2^64 (found by the vtu fuzzer: a size read through a double, 2^64 - 1
+// does not fit back into an integer): each is refused with the array named, never
+// wrapped into a small size or allocated.
+TEST(VtuReaderTest, HugeHeaderWordsAreRefusedNotWrapped) {
+  const std::string z = ReadFileBytes(TestData("vtk_cube_appended_raw_u64_zlib.vtu"));
+  const size_t data = z.find('_', z.find("<AppendedData")) + 1;
+  // The first array's header: [blocks, block size, last block size, compressed sizes...].
+  for (int word : {0, 1, 2, 3}) {
+    std::string bad = z;
+    for (int k = 0; k < 8; ++k) bad[data + 8 * word + k] = static_cast<char>(0xff);
+    const std::string msg = MeshErrorOf([&] { ParseVtu(bad, "huge.vtu"); });
+    EXPECT_NE(msg.find("huge.vtu"), std::string::npos) << "word " << word << ": " << msg;
+    EXPECT_NE(msg.find("Name=\"temperature\""), std::string::npos) << "word " << word << ": " << msg;
+  }
+  // Two blocks of 2^64 - 5 bytes and a last one of 10: their sum wraps to 5 in 64 bits.
+  std::string wrap = z;
+  auto put = [&](int word, uint64_t v) {
+    for (int k = 0; k < 8; ++k) wrap[data + 8 * word + k] = static_cast<char>((v >> (8 * k)) & 0xff);
+  };
+  put(0, 2);
+  put(1, ~uint64_t{0} - 4);
+  put(2, 10);
+  const std::string msg = MeshErrorOf([&] { ParseVtu(wrap, "wrap.vtu"); });
+  EXPECT_NE(msg.find("more than the file can inflate to"), std::string::npos) << msg;
 }
 
 // A writer test mesh: the VTK cube with named regions and fibers.
