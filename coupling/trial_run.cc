@@ -416,6 +416,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   if (!spec.inversion_check.empty()) problem.model.tet10_vertex_check = spec.inversion_check == "vertices";
   // --no-contact: the bones' surfaces stay (they move and are written), the pairs go.
   if (opt.no_contact) problem.contact_pairs.clear();
+  std::string fv_note;  // the summary names the active law's force-velocity factor
   if (spec.force_velocity) {
     int applied = 0;
     for (fem::Material& m : problem.model.materials)
@@ -424,9 +425,10 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     if (applied == 0)
       throw std::runtime_error(spec.source + ": <force_velocity>: the model " + spec.problem +
                                " has no active fibre part to act on");
-    say("force-velocity: Hill, v_max " + Fmt(spec.force_velocity->v_max, 4) + " /s, curvature " +
-        Fmt(spec.force_velocity->curvature, 4) + ", eccentric plateau " + Fmt(spec.force_velocity->eccentric_max, 4) +
-        " on " + std::to_string(applied) + " active fibre part(s)");
+    fv_note = "force-velocity: Hill, v_max " + Fmt(spec.force_velocity->v_max, 4) + " /s, curvature " +
+              Fmt(spec.force_velocity->curvature, 4) + ", eccentric plateau " +
+              Fmt(spec.force_velocity->eccentric_max, 4) + " on " + std::to_string(applied) + " active fibre part(s)";
+    say(fv_note);
   }
   const Registration reg = ReadRegistration(spec.frames);
   const fem::Model& model = problem.model;
@@ -1007,6 +1009,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   s << cyc.how << "\n";
   if (!resume_note.empty()) s << resume_note << "\n";
   if (!res.ellipticity.empty()) s << "strong ellipticity " << res.ellipticity << "\n";
+  if (!fv_note.empty()) s << fv_note << "\n";
   if (!model.tet10_vertex_check)
     s << "inversion check at the quadrature points only: at most " << res.max_vertex_folded
       << " Tet10 elements folded at a vertex in an output state\n";

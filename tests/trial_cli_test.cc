@@ -13,6 +13,7 @@
 
 #include "emg/synthetic.h"
 #include "mocap/sto.h"
+#include "fem/io/vtu_reader.h"
 #include "tests/cli_test_util.h"
 
 namespace fs = std::filesystem;
@@ -219,4 +220,60 @@ TEST(TrialCliTest, KilledCoSimulationResumesToTheUninterruptedResultBitwise) {
   const std::string log = scratch / "other.log";
   EXPECT_EQ(Shell(cmd + " --passive --resume " + scratch / "chain0" + " > " + log + " 2>&1"), 1);
   EXPECT_NE(Slurp(log).find("cannot resume: the run was started with options"), std::string::npos) << Slurp(log);
+}
+
+// Full activation of every muscle at q_ref with contact, the study's sweep point that the
+// study's law cannot reach in a quasi-static step (the activated bellies lose strong
+// ellipticity on the active stress plateau): with Hill's force-velocity relation
+// (box_lift_fv.xml) and the deltoid's tendinous origin it completes, the written active
+// stress is there, and the deltoid's aponeurosis carries none.
+TEST(TrialCliTest, FullActivationSweepPointCompletesWithForceVelocity) {
+  const cosim::test::ScratchDir scratch;
+  const std::string out = scratch / "a1";
+  const std::string cmd = std::string(COSIM_EXE) + " trial run " + COSIM_SOURCE_DIR +
+                          "/examples/box_lift/box_lift_fv.xml --isometric 1 --at-reference --hold 0.025 "
+                          "--threads 1 --quiet --out " + out;
+  ASSERT_EQ(Shell(cmd + " > " + out + ".log 2>&1"), 0) << Slurp(out + ".log");
+  const std::string summary = Slurp(out + "/summary.txt");
+  EXPECT_EQ(summary.rfind("box_lift: completed", 0), 0u) << summary;
+  EXPECT_NE(summary.find("force-velocity: Hill"), std::string::npos) << summary;
+  // The deltoid's aponeurosis is a region of its own; every muscle reaches activation 1.
+  std::ifstream csv(out + "/fiber_stretch.csv");
+  std::string line;
+  bool aponeurosis = false;
+  while (std::getline(csv, line)) aponeurosis = aponeurosis || line.find(",deltoid_aponeurosis,") != std::string::npos;
+  EXPECT_TRUE(aponeurosis) << "no deltoid_aponeurosis rows in fiber_stretch.csv";
+  std::ifstream mus(out + "/muscles.csv");
+  int full = 0;
+  while (std::getline(mus, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
+    std::stringstream ss(line);
+    std::string t, m, a;
+    std::getline(ss, t, ',');
+    std::getline(ss, m, ',');
+    std::getline(ss, a, ',');
+    if (std::abs(std::stod(a) - 1.0) < 1e-12) ++full;
+  }
+  EXPECT_GE(full, 4) << "every muscle at full activation in the hold";
+  // The last written state (box_lift_NNNNNN.vtu; the bones are box_lift_<bone>_NNNNNN.vtu).
+  std::string last;
+  for (const auto& f : fs::directory_iterator(out)) {
+    const std::string n = f.path().filename().string();
+    if (n.size() == std::string("box_lift_000000.vtu").size() && n.rfind("box_lift_", 0) == 0 && n > fs::path(last).filename().string())
+      last = f.path().string();
+  }
+  ASSERT_FALSE(last.empty());
+  const cosim::fem::io::VtuData v = cosim::fem::io::ReadVtuData(last);
+  const auto* act = v.CellField("fiber_stress_active");
+  ASSERT_NE(act, nullptr);
+  double belly_max = 0, apo_max = 0;
+  for (int e = 0; e < v.mesh.NumElements(); ++e) {
+    const std::string& r = v.mesh.region_names[v.mesh.element_region[e]];
+    if (r.size() > 6 && r.compare(r.size() - 6, 6, "_belly") == 0) belly_max = std::max(belly_max, act->values[e]);
+    if (r == "deltoid_aponeurosis") apo_max = std::max(apo_max, std::abs(act->values[e]));
+  }
+  // tau_max 0.3 MPa at most times the eccentric plateau 1.5, over J ~ 1.
+  EXPECT_GT(belly_max, 0.1) << last;
+  EXPECT_LT(belly_max, 0.3 * 1.5 * 1.05) << last;
+  EXPECT_EQ(apo_max, 0.0) << last;
 }
