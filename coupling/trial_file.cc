@@ -42,18 +42,7 @@ class Parser {
     x_.CheckChildren(model, {"force_velocity"});
     if (const XMLElement* fv = model->FirstChildElement("force_velocity")) {
       if (fv->NextSiblingElement("force_velocity")) x_.Fail(fv, "two <force_velocity> elements");
-      x_.CheckAttributes(fv, {"v_max", "curvature", "eccentric_max"});
-      fem::HillForceVelocity h;
-      h.enabled = true;
-      h.v_max = x_.Num(fv, "v_max", h.v_max);
-      h.curvature = x_.Num(fv, "curvature", h.curvature);
-      h.eccentric_max = x_.Num(fv, "eccentric_max", h.eccentric_max);
-      try {
-        h.Validate();
-      } catch (const std::exception& ex) {
-        x_.Fail(fv, ex.what());
-      }
-      s.force_velocity = h;
+      s.force_velocity = fem::io::ReadForceVelocity(x_, fv);
     }
     ParseSkeleton(Need(root, "skeleton"), &s.skeleton);
     const XMLElement* bones = Need(root, "bones");

@@ -559,19 +559,24 @@ void Regions(Build& b) {
     const int belly = id_of(mc.name + "_belly"), tendon = id_of(mc.name + "_tendon");
     for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e)
       region[e] = b.potential_elem[m][e - b.elem_range[m].first] >= phi_t ? tendon : belly;
+    // Belly elements with a node in `nodes` become region `to`; returns how many.
+    auto relabel_touching = [&](const std::vector<int>& nodes, int to) {
+      const std::set<int> in(nodes.begin(), nodes.end());
+      int n = 0;
+      for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
+        if (region[e] != belly) continue;
+        for (int v : b.mesh.Element(e))
+          if (in.count(v)) {
+            region[e] = to;
+            ++n;
+            break;
+          }
+      }
+      return n;
+    };
     // A belly element with a node on the insertion attaches muscle fibres straight to the
     // humerus, bypassing the tendon: it is tendon (the tendon region's edge meets the bone).
-    const std::set<int> ins(b.insertion[m].begin(), b.insertion[m].end());
-    int to_tendon = 0;
-    for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
-      if (region[e] != belly) continue;
-      for (int v : b.mesh.Element(e))
-        if (ins.count(v)) {
-          region[e] = tendon;
-          ++to_tendon;
-          break;
-        }
-    }
+    const int to_tendon = relabel_touching(b.insertion[m], tendon);
     if (to_tendon > 0)
       b.notes.push_back(mc.name + ": " + std::to_string(to_tendon) +
                         " belly elements with a node on the insertion made tendon");
@@ -579,18 +584,7 @@ void Regions(Build& b) {
       // A tendinous origin: the element layer on the origin attachment is aponeurosis. A rigid
       // attachment concentrates strain in the elements at its edge; in muscle past the fibre
       // law's stress peak (k2 < 0, stretch 1.66) such an element ruptures alone.
-      const std::set<int> org(b.origin[m].begin(), b.origin[m].end());
-      const int apo = id_of(mc.name + "_aponeurosis");
-      int n = 0;
-      for (int e = b.elem_range[m].first; e < b.elem_range[m].second; ++e) {
-        if (region[e] != belly) continue;
-        for (int v : b.mesh.Element(e))
-          if (org.count(v)) {
-            region[e] = apo;
-            ++n;
-            break;
-          }
-      }
+      const int n = relabel_touching(b.origin[m], id_of(mc.name + "_aponeurosis"));
       b.notes.push_back(mc.name + ": origin aponeurosis of " + std::to_string(n) +
                         " elements (every belly element with a node on the origin)");
     }

@@ -370,17 +370,7 @@ class CosimParser {
   // <force_velocity v_max="10" curvature="0.25" eccentric_max="1.5"/>: Hill's
   // force-velocity factor on every active fibre part of the material.
   void ApplyForceVelocity(const XMLElement* pe, const std::string& name, Material* mat) {
-    x_.CheckAttributes(pe, {"v_max", "curvature", "eccentric_max"});
-    HillForceVelocity fv;
-    fv.enabled = true;
-    fv.v_max = x_.Num(pe, "v_max", fv.v_max);
-    fv.curvature = x_.Num(pe, "curvature", fv.curvature);
-    fv.eccentric_max = x_.Num(pe, "eccentric_max", fv.eccentric_max);
-    try {
-      fv.Validate();
-    } catch (const std::exception& ex) {
-      x_.Fail(pe, ex.what());
-    }
+    const HillForceVelocity fv = ReadForceVelocity(x_, pe);
     int applied = 0;
     for (IsochoricPart& part : mat->parts)
       if (auto* a = std::get_if<ActiveFiber>(&part)) a->force_velocity = fv, ++applied;

@@ -240,4 +240,19 @@ void XmlSource::CheckChildren(const XMLElement* e, const std::set<std::string>& 
   }
 }
 
+HillForceVelocity ReadForceVelocity(const XmlSource& x, const tinyxml2::XMLElement* e) {
+  x.CheckAttributes(e, {"v_max", "curvature", "eccentric_max"});
+  HillForceVelocity h;
+  h.enabled = true;
+  h.v_max = x.Num(e, "v_max", h.v_max);
+  h.curvature = x.Num(e, "curvature", h.curvature);
+  h.eccentric_max = x.Num(e, "eccentric_max", h.eccentric_max);
+  try {
+    h.Validate();
+  } catch (const std::exception& ex) {
+    x.Fail(e, ex.what());
+  }
+  return h;
+}
+
 }  // namespace cosim::fem::io

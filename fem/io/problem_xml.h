@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <tinyxml2.h>
 
+#include "fem/active.h"
 #include "fem/io/problem_error.h"
 
 namespace cosim::fem::io {
@@ -74,6 +75,11 @@ class XmlSource {
   tinyxml2::XMLDocument doc_;
   std::string source_;
 };
+
+// <force_velocity v_max="10" curvature="0.25" eccentric_max="1.5"/> (problem and
+// trial files): an enabled HillForceVelocity, the defaults for missing attributes;
+// fails naming the line on other attributes or values out of range.
+HillForceVelocity ReadForceVelocity(const XmlSource& x, const tinyxml2::XMLElement* e);
 
 // Splits on spaces, commas and semicolons (empty pieces dropped).
 std::vector<std::string> SplitList(const std::string& s);
