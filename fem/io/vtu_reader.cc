@@ -337,7 +337,8 @@ VtuData VtuParser::Parse() {
   int comps = 0;
   const std::vector<double> xyz = ReadArray(pda, &comps);
   if (comps != 3) Fail(pda, "points need NumberOfComponents=\"3\", got " + std::to_string(comps));
-  if (static_cast<int64_t>(xyz.size()) != 3 * np) {
+  // (xyz.size() / 3 against np: 3 * np overflows for a damaged NumberOfPoints)
+  if (static_cast<int64_t>(xyz.size() / 3) != np) {
     Fail(pda, std::to_string(xyz.size() / 3) + " points, NumberOfPoints says " + std::to_string(np));
   }
   mesh.nodes.resize(np);

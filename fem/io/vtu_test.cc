@@ -200,6 +200,18 @@ TEST(VtuReaderTest, HugeHeaderWordsAreRefusedNotWrapped) {
   EXPECT_NE(msg.find("more than the file can inflate to"), std::string::npos) << msg;
 }
 
+// NumberOfPoints near 2^63 (the vtu fuzzer again: 3 * NumberOfPoints overflowed in the
+// check against the points read): refused naming the count.
+TEST(VtuReaderTest, HugeNumberOfPointsIsRefused) {
+  std::string a = ReadFileBytes(TestData("vtk_cube_ascii.vtu"));
+  const size_t at = a.find("NumberOfPoints=\"");
+  ASSERT_NE(at, std::string::npos);
+  const size_t v0 = at + std::string("NumberOfPoints=\"").size(), v1 = a.find('"', v0);
+  a.replace(v0, v1 - v0, "9223372036854775807");
+  const std::string msg = MeshErrorOf([&] { ParseVtu(a, "np.vtu"); });
+  EXPECT_NE(msg.find("NumberOfPoints says 9223372036854775807"), std::string::npos) << msg;
+}
+
 // A writer test mesh: the VTK cube with named regions and fibers.
 Mesh CubeMesh() {
   Mesh m = ReadVtu(TestData("vtk_cube_ascii.vtu"));
