@@ -39,6 +39,13 @@ std::vector<std::string> Names(const XmlSource& x, const XMLElement* e, const ch
   return x.Has(e, attr) ? fem::io::SplitList(x.Str(e, attr)) : std::vector<std::string>{};
 }
 
+// True if `p` names a regular file. Never throws: a path the system cannot even look up
+// (a name longer than NAME_MAX, a component that is a file) is reported as missing.
+bool IsFile(const std::string& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec);
+}
+
 SurfaceFile Surface(const XmlSource& x, const XMLElement* e, const std::filesystem::path& dir) {
   SurfaceFile s;
   s.path = (dir / x.Str(e, "file")).lexically_normal().string();
@@ -47,14 +54,14 @@ SurfaceFile Surface(const XmlSource& x, const XMLElement* e, const std::filesyst
   else if (u == "cm") s.to_mm = 10.0;
   else if (u == "m") s.to_mm = 1000.0;
   else x.Fail(e, "attribute 'units': '" + u + "' is not mm, cm or m");
-  if (!std::filesystem::exists(s.path)) x.Fail(e, "attribute 'file': '" + s.path + "' does not exist");
+  if (!IsFile(s.path)) x.Fail(e, "attribute 'file': '" + s.path + "' is not an existing file");
   return s;
 }
 
 }  // namespace
 
 ModelConfig ReadModelConfig(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw std::invalid_argument(path + ": model file does not exist");
+  if (!IsFile(path)) throw std::invalid_argument(path + ": model file does not exist (or is not a file)");
   XmlSource x(path);
   const XMLElement* root = x.Root();
   if (!root || std::string(root->Name()) != "cosim_model")
@@ -83,13 +90,13 @@ ModelConfig ReadModelConfig(const std::string& path) {
   if (!sk) x.Fail(root, "needs a <skeleton file=\"...osim\"/>");
   x.CheckAttributes(sk, {"file", "free"});
   c.skeleton = (dir / x.Str(sk, "file")).lexically_normal().string();
-  if (!std::filesystem::exists(c.skeleton)) x.Fail(sk, "attribute 'file': '" + c.skeleton + "' does not exist");
+  if (!IsFile(c.skeleton)) x.Fail(sk, "attribute 'file': '" + c.skeleton + "' is not an existing file");
   c.ik_free = Names(x, sk, "free");
   if (const XMLElement* d = root->FirstChildElement("das3")) {
     x.CheckAttributes(d, {"file", "superior", "posterior", "lateral"});
     x.CheckChildren(d, {"bone"});
     c.das3 = (dir / x.Str(d, "file")).lexically_normal().string();
-    if (!std::filesystem::exists(c.das3)) x.Fail(d, "attribute 'file': '" + c.das3 + "' does not exist");
+    if (!IsFile(c.das3)) x.Fail(d, "attribute 'file': '" + c.das3 + "' is not an existing file");
     c.das3_superior = x.Vec3(d, "superior", c.das3_superior).normalized();
     c.das3_posterior = x.Vec3(d, "posterior", c.das3_posterior).normalized();
     c.das3_lateral = x.Vec3(d, "lateral", c.das3_lateral).normalized();

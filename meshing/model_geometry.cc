@@ -68,8 +68,9 @@ std::string Fmt(double v, int prec = 1) {
 }  // namespace
 
 fem::TriSurface LoadSurface(const SurfaceFile& file, const std::string& name, std::string* log) {
-  if (!std::filesystem::exists(file.path))
-    throw std::runtime_error(name + ": surface file '" + file.path + "' does not exist");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file.path, ec))
+    throw std::runtime_error(name + ": surface file '" + file.path + "' does not exist (or is not a file)");
   fem::TriSurface raw;
   try {
     raw = fem::io::ReadSurface(file.path);

@@ -192,9 +192,18 @@ TrialSummary ParseSummary(const std::string& text, const std::string& source) {
   return s;
 }
 
+// Existence checks that never throw: a name the system cannot look up (longer than NAME_MAX, a
+// file used as a folder) counts as missing, so the caller's own error message names it.
+namespace {
+bool Exists(const std::string& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+}  // namespace
+
 TrialSummary ReadSummary(const std::string& dir) {
   const std::string path = (fs::path(dir) / "summary.txt").string();
-  if (!fs::exists(path)) {
+  if (!Exists(path)) {
     TrialSummary s;
     s.path = path;
     s.status = "interrupted";
@@ -514,13 +523,14 @@ fem::TriSurface ReadSurfaceVtu(const std::string& path) { return SurfaceVtu(path
 // ------------------------------------------------------------------ the folder
 
 TrialOutput ReadTrialOutput(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw ReportError(dir + ": not a folder (the --out folder of `cosim trial run`)");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw ReportError(dir + ": not a folder (the --out folder of `cosim trial run`)");
   TrialOutput o;
   o.dir = dir;
   auto file = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
   o.summary = ReadSummary(dir);
   // The PVD: <name>.pvd by the summary, else the only .pvd in the folder.
-  if (!o.summary.name.empty() && fs::exists(file(o.summary.name + ".pvd"))) {
+  if (!o.summary.name.empty() && Exists(file(o.summary.name + ".pvd"))) {
     o.pvd_path = file(o.summary.name + ".pvd");
   } else {
     std::vector<std::string> pvds;
@@ -531,12 +541,12 @@ TrialOutput ReadTrialOutput(const std::string& dir) {
     else if (pvds.size() > 1 && !o.dry_run())
       throw ReportError(dir + ": " + std::to_string(pvds.size()) + " .pvd files and no summary.txt naming the trial");
   }
-  if (!o.summary.present && o.pvd_path.empty() && !fs::exists(file("muscles.csv")))
+  if (!o.summary.present && o.pvd_path.empty() && !Exists(file("muscles.csv")))
     throw ReportError(file("summary.txt") + ": missing (and no FE outputs either): not a trial output folder?");
   if (o.summary.name.empty() && !o.pvd_path.empty()) o.summary.name = fs::path(o.pvd_path).stem().string();
   auto need = [&](const std::string& name) {
     const std::string p = file(name);
-    if (!fs::exists(p)) throw ReportError(p + ": missing (a trial output folder has it: coupling/TRIAL_FORMAT.md)");
+    if (!Exists(p)) throw ReportError(p + ": missing (a trial output folder has it: coupling/TRIAL_FORMAT.md)");
     return p;
   };
   o.excitation = mocap::ReadSto(need("excitation.sto"));

@@ -461,7 +461,8 @@ std::vector<RegionDifference> CompareFields(const TrialOutput& a, const TrialOut
       if (SameTime(c.time, fa.time)) fb = &c;
     if (!fb) continue;
     const std::string pa = (da / fa.mesh_file).string(), pb = (db / fb->mesh_file).string();
-    if (!fs::exists(pa) || !fs::exists(pb)) continue;
+    std::error_code ec;
+    if (!fs::exists(pa, ec) || !fs::exists(pb, ec)) continue;
     const fem::io::VtuData va = fem::io::ReadVtuData(pa), vb = fem::io::ReadVtuData(pb);
     const fem::Mesh& m = va.mesh;
     if (m.NumNodes() != vb.mesh.NumNodes() || m.NumElements() != vb.mesh.NumElements() ||
@@ -629,7 +630,8 @@ void SnapshotSection(Page& p, const TrialOutput& o, const ReportOptions& opt, co
     const PvdFrame& f = o.frames[i];
     Shot s;
     const std::string mesh_path = (pvd_dir / f.mesh_file).string();
-    if (!fs::exists(mesh_path)) throw ReportError(mesh_path + ": missing (listed in " + o.pvd_path + ")");
+    std::error_code ec;  // a name that cannot be looked up (too long, ...) counts as missing
+    if (!fs::exists(mesh_path, ec)) throw ReportError(mesh_path + ": missing (listed in " + o.pvd_path + ")");
     s.data = fem::io::ReadVtuData(mesh_path);
     const int nn = s.data.mesh.NumNodes();
     if (const fem::io::Field* d = s.data.PointField("displacement"); d && d->components == 3) {
@@ -644,7 +646,7 @@ void SnapshotSection(Page& p, const TrialOutput& o, const ReportOptions& opt, co
       if (std::isfinite(v)) all.push_back(v);
     for (const auto& [name, file] : f.bones) {
       const std::string bp = (pvd_dir / file).string();
-      if (!fs::exists(bp)) throw ReportError(bp + ": missing (listed in " + o.pvd_path + ")");
+      if (!fs::exists(bp, ec)) throw ReportError(bp + ": missing (listed in " + o.pvd_path + ")");
       s.bones.push_back(ReadSurfaceVtu(bp));
       s.bones.back().name = name;
     }

@@ -285,7 +285,8 @@ SweepSpec ParseSweep(const std::string& xml, const std::string& source, const st
     fs::path p = r.Str(base, "file");
     if (p.is_relative()) p = fs::path(base_dir) / p;
     p = p.lexically_normal();
-    if (!fs::is_regular_file(p)) r.Fail(base, "attribute 'file': no such file '" + p.string() + "'");
+    std::error_code ec;  // never throws: a path that cannot be looked up is "no such file"
+    if (!fs::is_regular_file(p, ec)) r.Fail(base, "attribute 'file': no such file '" + p.string() + "'");
     s.base = p.string();
     const std::string a = r.Str(base, "absolutize", "true");
     if (a != "true" && a != "false") r.Fail(base, "attribute 'absolutize': expected true or false, got '" + a + "'");

@@ -109,7 +109,7 @@ std::string SelfExe() {
 void PrepareCase(const SweepSpec& spec, const std::string& out_dir, int index) {
   const std::string dir = CaseDir(out_dir, index);
   std::error_code ec;
-  if (fs::exists(dir)) fs::remove_all(dir, ec);  // a case that did not finish: start afresh
+  if (fs::exists(dir, ec)) fs::remove_all(dir, ec);  // a case that did not finish: start afresh
   if (ec) throw SweepError("cannot clear " + dir + ": " + ec.message());
   fs::create_directories(dir, ec);
   if (ec) throw SweepError("cannot create " + dir + ": " + ec.message());
@@ -124,7 +124,8 @@ void PrepareCase(const SweepSpec& spec, const std::string& out_dir, int index) {
 bool CaseDone(const SweepSpec& spec, const std::string& out_dir, int index, bool retry_failed,
               CaseResult* recorded) {
   const std::string marker = (fs::path(CaseDir(out_dir, index)) / "DONE").string();
-  if (!fs::exists(marker)) return false;
+  std::error_code ec;
+  if (!fs::exists(marker, ec)) return false;
   const std::string text = ReadAll(marker);
   std::istringstream in(text);
   std::string line, params;
@@ -301,7 +302,8 @@ std::vector<CaseResult> RunSweep(const SweepSpec& spec, const RunOptions& option
 
 std::string ReadOutputValue(const Output& o, const std::string& case_dir) {
   const std::string path = (fs::path(case_dir) / o.file).string();
-  if (!fs::is_regular_file(path)) throw SweepError(path + ": no such output file (output '" + o.name + "')");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw SweepError(path + ": no such output file (output '" + o.name + "')");
   const std::string text = ReadAll(path);
   if (!o.after.empty()) {
     const size_t at = text.find(o.after);

@@ -24,6 +24,7 @@
 
 #include "cli_test_util.h"
 #include "fem/io/problem.h"
+#include "fem/io/problem_error.h"
 #include "fem/io/surface_reader.h"
 #include "fem/io/vtu_reader.h"
 #include "fem/shape.h"
@@ -400,6 +401,21 @@ TEST(ShoulderModelInput, BadInputNamesTheFile) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("tissue.xml:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'bony' is not fleshy or aponeurosis"), std::string::npos) << e.what();
+  }
+  // A file name the system cannot even look up (longer than NAME_MAX: found by fuzzing, it
+  // threw std::filesystem::filesystem_error) and a folder named as a file are both errors
+  // naming the file and line of the model XML.
+  for (const std::string& name : {std::string(300, 'x') + ".obj", std::string("surfaces")}) {
+    std::string bad = test::Slurp(kModelDir + "/shoulder_model.xml");
+    bad.replace(bad.find(from), from.size(), name);
+    std::ofstream(d + "/long.xml") << bad;
+    try {
+      meshing::ReadModelConfig(d + "/long.xml");
+      ADD_FAILURE() << "no error for " << name.substr(0, 20);
+    } catch (const fem::io::ProblemError& e) {
+      EXPECT_NE(std::string(e.what()).find("long.xml:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("is not an existing file"), std::string::npos) << e.what();
+    }
   }
   // An open surface (a cube missing a face) cannot be repaired by an inside test.
   {

@@ -61,8 +61,9 @@ Mesh ReadTetgen(const std::string& path) {
   }
   const std::string node = ReadFileBytes(base + ".node");
   const std::string ele = ReadFileBytes(base + ".ele");
+  std::error_code ec;  // the .face file is optional; a path that cannot be looked up counts as absent
   const std::string face =
-      std::filesystem::exists(base + ".face") ? ReadFileBytes(base + ".face") : std::string();
+      std::filesystem::exists(base + ".face", ec) ? ReadFileBytes(base + ".face") : std::string();
   return ParseTetgen(node, ele, face, base);
 }
 
