@@ -183,21 +183,6 @@ struct VtpContext {
   std::string appended_encoding = "raw";
 };
 
-uint64_t HeaderWord(const std::string& b, size_t i, const VtpContext& c, const std::string& where) {
-  if ((i + 1) * c.header_size > b.size()) Fail(c.source, where + ": array header truncated");
-  unsigned char w[8] = {};
-  std::memcpy(w, b.data() + i * c.header_size, c.header_size);
-  if (c.swap) std::reverse(w, w + c.header_size);
-  if (c.header_size == 4) {
-    uint32_t v;
-    std::memcpy(&v, w, 4);
-    return v;
-  }
-  uint64_t v;
-  std::memcpy(&v, w, 8);
-  return v;
-}
-
 // Bytes of a binary/appended array after its header (uncompressed).
 std::string ArrayBytes(const XMLElement* da, const std::string& format, const VtpContext& c,
                        const std::string& where) {
@@ -231,34 +216,8 @@ std::string ArrayBytes(const XMLElement* da, const std::string& format, const Vt
                          std::to_string(nbytes) + " bytes)");
     return out;
   };
-  const size_t limit = 1100 * (c.appended.size() + text.size()) + 4096;
-  if (!c.compressed) {
-    const std::string h = get(c.header_size);
-    const uint64_t n = HeaderWord(h, 0, c, where);
-    if (n > limit) Fail(c.source, where + ": array claims " + std::to_string(n) + " bytes");
-    return get(c.header_size + n).substr(c.header_size);
-  }
-  const std::string h3 = get(3 * c.header_size);
-  const uint64_t nb = HeaderWord(h3, 0, c, where);
-  if (nb > limit) Fail(c.source, where + ": compressed header claims " + std::to_string(nb) + " blocks");
-  const std::string hf = get((3 + nb) * c.header_size);
-  uint64_t csum = 0;
-  for (uint64_t i = 0; i < nb; ++i) csum += HeaderWord(hf, 3 + i, c, where);
-  if (csum > limit) Fail(c.source, where + ": compressed sizes exceed the file");
-  const std::string enc = get((3 + nb) * c.header_size + csum);
-  const uint64_t block = HeaderWord(enc, 1, c, where), last = HeaderWord(enc, 2, c, where);
-  size_t pos = (3 + nb) * c.header_size;
-  if (pos > enc.size()) Fail(c.source, where + ": compressed header truncated");
-  std::string out, buf;
-  for (uint64_t i = 0; i < nb; ++i) {
-    const uint64_t cs = HeaderWord(enc, 3 + i, c, where);
-    const uint64_t us = (i + 1 == nb && last != 0) ? last : block;
-    if (cs > enc.size() - pos || us > 1100 * cs + 4096 || !ZlibDecompress(std::string_view(enc).substr(pos, cs), us, &buf))
-      Fail(c.source, where + ": zlib block " + std::to_string(i + 1) + " of " + std::to_string(nb) + " is corrupt");
-    out += buf;
-    pos += cs;
-  }
-  return out;
+  return DecodeVtkBinaryArray(get, {c.header_size, c.swap, c.compressed}, c.appended.size() + text.size(),
+                              [&](const std::string& what) { Fail(c.source, where + ": " + what); });
 }
 
 std::vector<double> ReadArray(const XMLElement* da, const VtpContext& c, const std::string& where) {

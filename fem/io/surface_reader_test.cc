@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "fem/io/text_scanner.h"
 #include "fem/mesh.h"
 
 namespace cosim::fem::io {
@@ -93,6 +94,26 @@ TEST(SurfaceReader, MalformedInputNamesThePlace) {
   }, "connectivity[2] = 5");
   ExpectError([] { ParseVtp("<VTKFile type=\"UnstructuredGrid\"/>", "grid.vtp"); }, "PolyData expected");
   ExpectError([] { ReadSurface("/nonexistent/x.ply"); }, "x.ply");
+}
+
+// The compressed Points array's header words (blocks, block size, last block size, the
+// compressed size) set to 2^32 - 1 one at a time: each is refused naming the file and the
+// array, never allocated or wrapped (the VTP and VTU readers share this decoder).
+TEST(SurfaceReader, HugeVtpHeaderWordsAreRefused) {
+  const std::string z = ReadFileBytes(Data("contact_sphere_appended_raw_zlib.vtp"));
+  const size_t points = z.find('_', z.find("<AppendedData")) + 1 + 184;  // offset="184"
+  for (int word : {0, 1, 2, 3}) {
+    std::string bad = z;
+    for (int k = 0; k < 4; ++k) bad[points + 4 * word + k] = static_cast<char>(0xff);
+    try {
+      ParseVtp(bad, "huge.vtp");
+      ADD_FAILURE() << "word " << word << ": no error";
+    } catch (const MeshError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("huge.vtp"), std::string::npos) << "word " << word << ": " << msg;
+      EXPECT_NE(msg.find("Points"), std::string::npos) << "word " << word << ": " << msg;
+    }
+  }
 }
 
 }  // namespace

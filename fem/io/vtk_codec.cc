@@ -2,6 +2,10 @@
 
 #include <zlib.h>
 
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
 namespace cosim::fem::io {
 namespace {
 constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -103,6 +107,70 @@ bool ZlibDecompress(std::string_view block, size_t out_size, std::string* out) {
                             reinterpret_cast<const Bytef*>(block.data()),
                             static_cast<uLong>(block.size()));
   return rc == Z_OK && size == out_size;
+}
+
+uint64_t VtkHeaderWord(std::string_view bytes, size_t i, const VtkBinaryLayout& layout) {
+  const size_t hs = layout.header_size;
+  unsigned char b[8] = {};
+  std::memcpy(b, bytes.data() + i * hs, hs);
+  if (layout.swap) std::reverse(b, b + hs);
+  if (hs == 8) {
+    uint64_t v;
+    std::memcpy(&v, b, 8);
+    return v;
+  }
+  uint32_t v;
+  std::memcpy(&v, b, 4);
+  return v;
+}
+
+std::string DecodeVtkBinaryArray(const std::function<std::string(size_t)>& prefix, const VtkBinaryLayout& layout,
+                                 size_t file_bytes, const std::function<void(const std::string&)>& fail_cb) {
+  auto fail = [&](const std::string& what) {
+    fail_cb(what);
+    throw std::logic_error(what);  // fail_cb must throw; this keeps garbage from flowing on if it does not
+  };
+  const size_t hs = layout.header_size;
+  const uint64_t limit = static_cast<uint64_t>(file_bytes) * 1100 + 4096;
+  if (!layout.compressed) {
+    const uint64_t n = VtkHeaderWord(prefix(hs), 0, layout);
+    if (n > limit) fail("array header claims " + std::to_string(n) + " bytes, more than the file can hold");
+    return prefix(hs + n).substr(hs);
+  }
+  const std::string h3 = prefix(3 * hs);
+  const uint64_t nb = VtkHeaderWord(h3, 0, layout);
+  const uint64_t block = VtkHeaderWord(h3, 1, layout);
+  const uint64_t last = VtkHeaderWord(h3, 2, layout);
+  if (nb > file_bytes) fail("compressed header claims " + std::to_string(nb) + " blocks");
+  if (nb > 0 && block == 0) fail("compressed header has block size 0");
+  if (block > limit || last > limit)
+    fail("compressed header claims blocks of " + std::to_string(std::max(block, last)) +
+         " bytes, more than the file can inflate to");
+  const uint64_t total = nb == 0 ? 0 : (nb - 1) * block + (last == 0 ? block : last);
+  if (total > limit || last > block) fail("compressed header sizes are inconsistent");
+  const std::string hfull = prefix((3 + nb) * hs);
+  uint64_t csum = 0;
+  for (uint64_t i = 0; i < nb; ++i) {
+    const uint64_t c = VtkHeaderWord(hfull, 3 + i, layout);
+    if (c > limit) fail("compressed block " + std::to_string(i + 1) + " claims " + std::to_string(c) + " bytes");
+    csum += c;
+    if (csum > limit) fail("compressed block sizes exceed the file size");
+  }
+  const std::string p = prefix((3 + nb) * hs + csum);
+  std::string out, buf;
+  out.reserve(total);
+  size_t pos = (3 + nb) * hs;
+  for (uint64_t i = 0; i < nb; ++i) {
+    const uint64_t c = VtkHeaderWord(hfull, 3 + i, layout);
+    const uint64_t u = (i + 1 == nb && last != 0) ? last : block;
+    if (!ZlibDecompress(std::string_view(p).substr(pos, c), u, &buf)) {
+      fail("zlib block " + std::to_string(i + 1) + " of " + std::to_string(nb) + " does not inflate to " +
+           std::to_string(u) + " bytes (corrupt data)");
+    }
+    out += buf;
+    pos += c;
+  }
+  return out;
 }
 
 }  // namespace cosim::fem::io

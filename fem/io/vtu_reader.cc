@@ -84,22 +84,6 @@ class VtuParser {
   std::vector<double> ReadArray(const XMLElement* da, int* components);
   std::string Payload(const XMLElement* da, const std::string& format, size_t nbytes);
   std::string_view DecodeBinary(const XMLElement* da, const std::string& format, std::string* owned);
-  // A header word (UInt32 or UInt64) read as the integer it is: not through a
-  // double, which rounds above 2^53 and cannot hold 2^64 - 1 (a damaged size).
-  uint64_t Header(const std::string& p, size_t i) const {
-    unsigned char b[8];
-    std::memcpy(b, p.data() + i * header_size_, header_size_);
-    if (swap_) std::reverse(b, b + header_size_);
-    if (header_size_ == 8) {
-      uint64_t v;
-      std::memcpy(&v, b, 8);
-      return v;
-    }
-    uint32_t v;
-    std::memcpy(&v, b, 4);
-    return v;
-  }
-
   std::string_view bytes_;
   std::string source_;
   bool swap_ = false;
@@ -155,62 +139,23 @@ std::string VtuParser::Payload(const XMLElement* da, const std::string& format, 
 // view into the file (raw appended, uncompressed) or into *owned.
 std::string_view VtuParser::DecodeBinary(const XMLElement* da, const std::string& format,
                                          std::string* owned) {
-  const size_t hs = header_size_;
-  const size_t limit = bytes_.size() * 1100 + 4096;  // zlib cannot inflate more than ~1032x
-  if (!compressed_) {
-    const std::string h = Payload(da, format, hs);
-    const uint64_t n = Header(h, 0);
-    if (n > limit) Fail(da, "array header claims " + std::to_string(n) + " bytes, more than the file can hold");
-    if (format == "appended" && appended_encoding_ == "raw") {
-      Payload(da, format, 0);  // checks the offset attribute
-      const int64_t offset = da->Int64Attribute("offset");
-      if (hs + n > appended_.size() - offset) {
-        Fail(da, "appended data truncated at byte offset " + std::to_string(offset) + " of <AppendedData>: " +
-                     std::to_string(hs + n) + " bytes needed, " + std::to_string(appended_.size() - offset) +
-                     " left");
-      }
-      return appended_.substr(offset + hs, n);
+  const VtkBinaryLayout layout{header_size_, swap_, compressed_};
+  if (!compressed_ && format == "appended" && appended_encoding_ == "raw") {
+    // Raw uncompressed: a view into the file, no copy.
+    const size_t hs = header_size_;
+    const uint64_t n = VtkHeaderWord(Payload(da, format, hs), 0, layout);
+    if (n > bytes_.size()) Fail(da, "array header claims " + std::to_string(n) + " bytes, more than the file can hold");
+    const int64_t offset = da->Int64Attribute("offset");
+    if (hs + n > appended_.size() - offset) {
+      Fail(da, "appended data truncated at byte offset " + std::to_string(offset) + " of <AppendedData>: " +
+                   std::to_string(hs + n) + " bytes needed, " + std::to_string(appended_.size() - offset) +
+                   " left");
     }
-    *owned = Payload(da, format, hs + n);
-    return std::string_view(*owned).substr(hs);
+    return appended_.substr(offset + hs, n);
   }
-  const std::string h3 = Payload(da, format, 3 * hs);
-  const uint64_t nb = Header(h3, 0);
-  const uint64_t block = Header(h3, 1);
-  const uint64_t last = Header(h3, 2);
-  if (nb > bytes_.size()) Fail(da, "compressed header claims " + std::to_string(nb) + " blocks");
-  if (nb > 0 && block == 0) Fail(da, "compressed header has block size 0");
-  // Each size on its own first: their products and sums must not wrap around.
-  if (block > limit || last > limit)
-    Fail(da, "compressed header claims blocks of " + std::to_string(std::max(block, last)) +
-                 " bytes, more than the file can inflate to");
-  const uint64_t total = nb == 0 ? 0 : (nb - 1) * block + (last == 0 ? block : last);
-  if (total > limit || last > block) Fail(da, "compressed header sizes are inconsistent");
-  const std::string hfull = Payload(da, format, (3 + nb) * hs);
-  uint64_t csum = 0;
-  for (uint64_t i = 0; i < nb; ++i) {
-    const uint64_t c = Header(hfull, 3 + i);
-    if (c > limit) Fail(da, "compressed block " + std::to_string(i + 1) + " claims " + std::to_string(c) + " bytes");
-    csum += c;
-    if (csum > limit) Fail(da, "compressed block sizes exceed the file size");
-  }
-  const std::string p = Payload(da, format, (3 + nb) * hs + csum);
-  std::string& out = *owned;
-  out.clear();
-  out.reserve(total);
-  size_t pos = (3 + nb) * hs;
-  std::string buf;
-  for (uint64_t i = 0; i < nb; ++i) {
-    const uint64_t c = Header(hfull, 3 + i);
-    const uint64_t u = (i + 1 == nb && last != 0) ? last : block;
-    if (!ZlibDecompress(std::string_view(p).substr(pos, c), u, &buf)) {
-      Fail(da, "zlib block " + std::to_string(i + 1) + " of " + std::to_string(nb) +
-                   " does not inflate to " + std::to_string(u) + " bytes (corrupt data)");
-    }
-    out += buf;
-    pos += c;
-  }
-  return out;
+  *owned = DecodeVtkBinaryArray([&](size_t n) { return Payload(da, format, n); }, layout, bytes_.size(),
+                                [&](const std::string& what) { Fail(da, what); });
+  return *owned;
 }
 
 std::vector<double> VtuParser::ReadArray(const XMLElement* da, int* components) {
