@@ -62,6 +62,8 @@ class Parser {
     if (s.bones.empty()) x_.Fail(bones, "no <bone>");
     ParseEmg(Need(root, "emg"), &s.emg);
     ParseCycle(Need(root, "cycle"), &s.cycle);
+    if (s.cycle.source == CycleSpec::Source::kMarker && !s.skeleton.coordinates.empty())
+      x_.Fail(Need(root, "cycle"), "source=\"marker\" needs a marker trial (<skeleton markers>), not 'coordinates'");
     if (const XMLElement* w = root->FirstChildElement("wheel")) {
       x_.CheckAttributes(w, {"file", "torque", "threshold"});
       WheelSpec ws;
@@ -91,9 +93,23 @@ class Parser {
   }
 
   void ParseSkeleton(const XMLElement* e, SkeletonSpec* s) {
-    x_.CheckAttributes(e, {"model", "markers", "rotate", "strip_prefixes", "lock", "lowpass_hz"});
+    x_.CheckAttributes(e, {"model", "markers", "coordinates", "offset", "rotate", "strip_prefixes", "lock",
+                           "lowpass_hz"});
     x_.CheckChildren(e, {"rename", "scale", "cluster", "weight"});
     s->model = Resolve(base_, x_.Str(e, "model"));
+    if (x_.Has(e, "markers") == x_.Has(e, "coordinates"))
+      x_.Fail(e, "needs either 'markers' (a marker trial: IK) or 'coordinates' (a .mot/.sto of joint coordinates)");
+    if (x_.Has(e, "coordinates")) {
+      s->coordinates = Resolve(base_, x_.Str(e, "coordinates"));
+      s->coordinates_offset = x_.Bool(e, "offset", false);
+      // Everything else in <skeleton> is about markers and IK.
+      for (const char* a : {"rotate", "strip_prefixes", "lock", "lowpass_hz"})
+        if (x_.Has(e, a)) x_.Fail(e, std::string("attribute '") + a + "' is for a marker trial, not with 'coordinates'");
+      for (const char* c : {"rename", "scale", "cluster", "weight"})
+        if (e->FirstChildElement(c)) x_.Fail(e->FirstChildElement(c), std::string("<") + c + "> is for a marker trial, not with 'coordinates'");
+      return;
+    }
+    if (x_.Has(e, "offset")) x_.Fail(e, "attribute 'offset' goes with 'coordinates'");
     s->markers = Resolve(base_, x_.Str(e, "markers"));
     if (x_.Has(e, "rotate")) {
       const std::vector<double> r = x_.NumList(e, "rotate");
@@ -168,9 +184,10 @@ class Parser {
     if (s->normalisation == emg::Normalisation::kMvc && s->mvc.empty() && Lower(x_.Str(e, "synthesize", "")).empty())
       x_.Fail(e, "normalisation mvc needs attribute 'mvc' (MVC recordings), or use trial_peak");
     for (const XMLElement* m = e->FirstChildElement("muscle"); m; m = m->NextSiblingElement("muscle")) {
-      x_.CheckAttributes(m, {"name", "regions", "channels", "type"});
+      x_.CheckAttributes(m, {"name", "regions", "channels", "type", "paths"});
       MuscleSpec ms;
       ms.name = x_.Str(m, "name");
+      ms.paths = SplitList(x_.Str(m, "paths", ""));
       ms.regions = SplitList(x_.Str(m, "regions"));
       ms.channels = SplitList(x_.Str(m, "channels"));
       const std::string t = Lower(x_.Str(m, "type", "surface"));

@@ -31,7 +31,12 @@ struct ClusterSpec {
 
 struct SkeletonSpec {
   std::string model;                     // .osim / .urdf
-  std::string markers;                   // .c3d / .trc
+  std::string markers;                   // .c3d / .trc ("" when `coordinates` is given)
+  // Or the joint coordinates themselves (.mot/.sto, OpenSim's IK output format): no IK. Columns
+  // name model coordinates (inDegrees=yes: rotational ones in degrees); the others stay at q_ref.
+  // coordinates_offset: the values are offsets from q_ref instead of absolute values.
+  std::string coordinates;
+  bool coordinates_offset = false;
   Eigen::Matrix3d rotate = Eigen::Matrix3d::Identity();  // lab -> model ground
   std::map<std::string, std::string> rename;  // trial marker name -> model marker name
   bool strip_prefixes = true;            // "Subject:STER" -> "STER"
@@ -57,6 +62,9 @@ struct MuscleSpec {
   std::vector<std::string> regions;      // patterns over region names: activated
   std::vector<std::string> channels;     // EMG channels (mean of several after normalisation)
   emg::ChannelType type = emg::ChannelType::kSurface;
+  // Muscle paths of the skeleton model (OpenSim via points, e.g. "SUPSP"; several: their mean)
+  // whose length is written next to the FE MTU length at every step (muscle_paths.csv).
+  std::vector<std::string> paths;
 };
 
 struct EmgSpec {

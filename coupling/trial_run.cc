@@ -98,6 +98,61 @@ Eigen::VectorXd CoordinatesOfPoses(multibody::Model model, const std::map<std::s
   return r.q.row(0).transpose();
 }
 
+// The joint coordinates of <skeleton coordinates="...">: every column a model coordinate
+// (rotational ones in degrees if the file says inDegrees=yes), the others held at q_ref; with
+// `offset`, the values are added to q_ref. The file must span [t0, t1]. No IK: the marker
+// errors are zero.
+multibody::IkResult CoordinatesFromFile(const SkeletonSpec& s, const multibody::SkeletonSystem& sys,
+                                        const Eigen::VectorXd& q_ref, double t0, double t1,
+                                        std::vector<std::string>* notes) {
+  const mocap::Table t = mocap::ReadSto(s.coordinates);
+  if (t.NumRows() < 2) throw std::runtime_error(s.coordinates + ": needs at least 2 rows of coordinates");
+  std::vector<int> col_of(sys.NumCoordinates(), -1);
+  std::vector<bool> rotational(sys.NumCoordinates(), true);
+  for (int c = 0; c < sys.NumCoordinates(); ++c) rotational[c] = sys.coordinate(c).rotational;
+  for (int j = 0; j < t.NumColumns(); ++j) {
+    const int c = sys.CoordinateIndex(t.labels[j]);
+    if (c < 0)
+      throw std::runtime_error(s.coordinates + ": column '" + t.labels[j] + "' is not a coordinate of " + s.model);
+    if (col_of[c] >= 0) throw std::runtime_error(s.coordinates + ": column '" + t.labels[j] + "' appears twice");
+    col_of[c] = j;
+  }
+  for (int r = 1; r < t.NumRows(); ++r)
+    if (!(t.time[r] > t.time[r - 1]))
+      throw std::runtime_error(s.coordinates + ": time is not increasing at row " + std::to_string(r + 1) + " (t = " +
+                               Fmt(t.time[r], 6) + " s)");
+  if (t.time.front() > t0 + 1e-9 || t.time.back() < t1 - 1e-9)
+    throw std::runtime_error(s.coordinates + ": covers " + Fmt(t.time.front(), 6) + "-" + Fmt(t.time.back(), 6) +
+                             " s, the trial needs " + Fmt(t0, 6) + "-" + Fmt(t1, 6) + " s");
+  multibody::IkResult r;
+  r.coordinate_names = sys.coordinate_names();
+  r.rotational = rotational;
+  r.time = t.time;
+  r.q.resize(t.NumRows(), sys.NumCoordinates());
+  for (int f = 0; f < t.NumRows(); ++f)
+    for (int c = 0; c < sys.NumCoordinates(); ++c) {
+      if (col_of[c] < 0) {
+        r.q(f, c) = q_ref(c);
+        continue;
+      }
+      double v = t.data(f, col_of[c]);
+      if (!std::isfinite(v))
+        throw std::runtime_error(s.coordinates + ": " + t.labels[col_of[c]] + " is not finite at t = " + Fmt(t.time[f], 6) + " s");
+      if (t.in_degrees && rotational[c]) v *= M_PI / 180.0;
+      r.q(f, c) = s.coordinates_offset ? q_ref(c) + v : v;
+    }
+  r.rms_error.assign(t.NumRows(), 0.0);
+  r.max_error.assign(t.NumRows(), 0.0);
+  r.max_error_marker.assign(t.NumRows(), "");
+  r.markers_observed.assign(t.NumRows(), 0);
+  r.constraint_error.assign(t.NumRows(), 0.0);
+  std::string given;
+  for (int j = 0; j < t.NumColumns(); ++j) given += " " + t.labels[j];
+  notes->push_back(s.coordinates + ": " + std::to_string(t.NumRows()) + " frames of" + given +
+                   (s.coordinates_offset ? " (offsets from q_ref)" : "") + "; the other coordinates held at q_ref (no IK)");
+  return r;
+}
+
 PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg, double t0, double t1) {
   const SkeletonSpec& s = spec.skeleton;
   PreparedSkeleton p;
@@ -117,11 +172,12 @@ PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg,
     }
     return t;
   };
-  p.trial = load(s.markers);
+  const bool markers = s.coordinates.empty();
+  if (markers) p.trial = load(s.markers);
   multibody::IkOptions ik;
   ik.marker_weights = s.weights;
   ik.restrict_clamped_to_range = false;
-  if (s.scale) {
+  if (s.scale && markers) {
     multibody::ScaleOptions so;
     so.measurements = s.measurements;
     so.start_time = s.scale_start;
@@ -133,7 +189,7 @@ PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg,
     for (const multibody::MeasurementResult& m : sr.measurements)
       p.notes.push_back("scale '" + m.name + "': factor " + Fmt(m.factor, 4));
   }
-  for (const ClusterSpec& c : s.clusters) {
+  for (const ClusterSpec& c : markers ? s.clusters : std::vector<ClusterSpec>{}) {
     multibody::Model locked = model;
     for (const std::string& n : c.lock) {
       multibody::Coordinate* q = locked.FindCoordinate(n);
@@ -182,11 +238,28 @@ PreparedSkeleton PrepareSkeleton(const TrialSpec& spec, const Registration& reg,
   } else {
     p.q_ref = CoordinatesOfPoses(unscaled, reg.X_GB_ref, &p.notes);
   }
+  {
+    // q_ref where it differs from the model's defaults (what a coordinates file's offsets add to).
+    std::string q;
+    const Eigen::VectorXd q0 = p.fe_system->DefaultCoordinates();
+    for (int c = 0; c < p.fe_system->NumCoordinates(); ++c)
+      if (std::abs(p.q_ref(c) - q0(c)) > 1e-12) {
+        const bool rot = p.fe_system->coordinate(c).rotational;
+        q += " " + p.fe_system->coordinate_names()[c] + "=" + Fmt(rot ? p.q_ref(c) * 180 / M_PI : p.q_ref(c), 4) +
+             (rot ? "" : " m");
+      }
+    p.notes.push_back("q_ref (deg; coordinates at their defaults omitted):" + (q.empty() ? std::string(" all defaults") : q));
+  }
   const std::vector<Eigen::Isometry3d> ref_poses = p.fe_system->BodyPoses(p.q_ref);
   for (const BoneSpec& b : spec.bones) {
     const int i = model.BodyIndex(b.body);
     if (i < 0) throw std::runtime_error(spec.source + ": bone '" + b.name + "': body '" + b.body + "' is not in the skeleton");
     p.X_GB_ref[b.name] = ref_poses[i];
+  }
+  if (!markers) {
+    p.ik = CoordinatesFromFile(s, *p.system, p.q_ref, t0, t1, &p.notes);
+    p.skeleton = std::make_unique<multibody::Skeleton>(multibody::Skeleton::FromIk(p.system, p.ik));
+    return p;
   }
   // IK over the window (the model's own locks plus the trial's).
   multibody::Model locked = model;
@@ -301,9 +374,18 @@ void WriteTextFile(const std::string& path, const std::string& text) {
 }
 
 struct Writers {
-  std::ofstream muscles, fibres, lines, bones;
-  void Open(const std::string& dir, bool append) {
+  std::ofstream muscles, fibres, lines, bones, paths;
+  void Open(const std::string& dir, bool append, bool with_paths) {
     const auto mode = append ? std::ios::app : std::ios::trunc;
+    if (with_paths) {
+      paths.open(dir + "/muscle_paths.csv", mode);
+      if (!paths) throw std::runtime_error(dir + ": cannot create muscle_paths.csv");
+      if (!append)
+        paths << "# per muscle (with <muscle paths>) and step: the FE MTU length (centroid line) and the mean "
+                 "length of the skeleton model's 1D paths at the same joint coordinates [mm], each also over "
+                 "its value at q_ref\n"
+              << "time,muscle,mtu_length,path_length,mtu_stretch,path_stretch\n";
+    }
     muscles.open(dir + "/muscles.csv", mode);
     fibres.open(dir + "/fiber_stretch.csv", mode);
     lines.open(dir + "/lines_of_action.csv", mode);
@@ -323,6 +405,7 @@ struct Writers {
     Flush();  // the headers at once: a run still positioning has well-formed, empty tables
   }
   void Flush() {
+    if (paths.is_open() && !paths.flush()) throw std::runtime_error("writing muscle_paths.csv failed (disk full?)");
     muscles.flush();
     fibres.flush();
     lines.flush();
@@ -438,7 +521,6 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
 
   // 2-3. Skeleton over the trial; the cycle.
   double t0 = Now();
-  const mocap::MarkerTrajectories raw = multibody::LoadMarkerTrial(spec.skeleton.markers);
   CycleChoice cyc;
   std::optional<emg::CycleDetection> wheel;
   if (spec.wheel) {
@@ -463,7 +545,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     cyc.onsets = {cyc.start, cyc.end};
     cyc.how = "cycle " + Fmt(cyc.start, 5) + "-" + Fmt(cyc.end, 5) + " s (given)";
   } else if (spec.cycle.source == CycleSpec::Source::kMarker) {
-    mocap::MarkerTrajectories rotated = raw;
+    mocap::MarkerTrajectories rotated = multibody::LoadMarkerTrial(spec.skeleton.markers);
     if (!spec.skeleton.rotate.isIdentity()) multibody::RotateTrial(rotated, spec.skeleton.rotate);
     cyc = MarkerCycles(rotated, spec.cycle, spec.source);
   } else {
@@ -499,7 +581,9 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     const auto patterns = emg::Mulroy1996Patterns();
     std::vector<double> onsets = cyc.onsets;
     if (onsets.size() < 2) onsets = {cyc.start, cyc.end};
-    const double ts = std::min(raw.time_s.front(), onsets.front()), te = std::max(raw.time_s.back(), onsets.back());
+    // Over the whole recording (the marker trial, or the coordinates file).
+    const std::vector<double>& rec = spec.skeleton.coordinates.empty() ? sk.trial.time_s : sk.ik.time;
+    const double ts = std::min(rec.front(), onsets.front()), te = std::max(rec.back(), onsets.back());
     std::vector<std::string> notes = {"SYNTHETIC EMG (not measured): excitation patterns after Mulroy et al. 1996 "
                                       "(Arch Phys Med Rehabil 77:187), cosim emg/synthetic.h",
                                       "cycle starts (push onsets) [s]:"};
@@ -672,14 +756,59 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   }
   const bool isometric = opt.isometric_activation.has_value();
   const bool hold_reference = isometric && opt.at_reference;
-  FunctionPoses poses(static_cast<int>(bones.size()), [&](double t) {
-    if (hold_reference) return motion_of(sk.q_ref);
+  // The skeleton's coordinates at FE time t: q_ref, the positioning ramp, then the cycle.
+  auto q_at = [&](double t) -> Eigen::VectorXd {
+    if (hold_reference) return sk.q_ref;
     if (isometric || t < t_cycle) {
       const double s = std::clamp((t - t_pos) / spec.cycle.positioning, 0.0, 1.0);
-      return motion_of(sk.q_ref + s * (q_first - sk.q_ref));
+      return sk.q_ref + s * (q_first - sk.q_ref);
     }
-    return motion_at(t);
-  });
+    return sk.skeleton->CoordinatesAt(t);
+  };
+  FunctionPoses poses(static_cast<int>(bones.size()), [&](double t) { return motion_of(q_at(t)); });
+  // The skeleton model's 1D muscle paths named per muscle (<muscle paths>): via-point
+  // polylines on the unscaled skeleton, the one the FE bones move with.
+  struct PathPoints {
+    std::string name;
+    std::vector<std::pair<int, Eigen::Vector3d>> points;  // (body index or -1 = ground, location [m])
+  };
+  std::vector<std::vector<PathPoints>> muscle_paths(spec.emg.muscles.size());
+  bool any_paths = false;
+  for (size_t m = 0; m < spec.emg.muscles.size(); ++m)
+    for (const std::string& pn : spec.emg.muscles[m].paths) {
+      PathPoints pp{pn, {}};
+      for (const multibody::PathPoint& pt : skm.path_points)
+        if (pt.muscle == pn) pp.points.emplace_back(skm.BodyIndex(pt.body), pt.location);
+      if (pp.points.size() < 2)
+        throw std::runtime_error(spec.source + ": muscle '" + spec.emg.muscles[m].name + "': path '" + pn + "' has " +
+                                 std::to_string(pp.points.size()) + " path points in " + spec.skeleton.model +
+                                 " (needs at least 2)");
+      muscle_paths[m].push_back(std::move(pp));
+      any_paths = true;
+    }
+  // Mean length of muscle m's paths [mm] at coordinates q.
+  auto path_length = [&](size_t m, const std::vector<Eigen::Isometry3d>& X) {
+    double sum = 0;
+    for (const PathPoints& pp : muscle_paths[m]) {
+      auto at = [&](const std::pair<int, Eigen::Vector3d>& p) {
+        return Eigen::Vector3d(p.first < 0 ? p.second : Eigen::Vector3d(X[p.first] * p.second));
+      };
+      for (size_t k = 1; k < pp.points.size(); ++k) sum += (at(pp.points[k]) - at(pp.points[k - 1])).norm();
+    }
+    return sum / muscle_paths[m].size() / fem::kMetresPerMillimetre;
+  };
+  std::vector<double> path_ref(spec.emg.muscles.size(), 0.0);
+  if (any_paths) {
+    const std::vector<Eigen::Isometry3d> X = sk.fe_system->BodyPoses(sk.q_ref);
+    for (size_t m = 0; m < muscle_paths.size(); ++m)
+      if (!muscle_paths[m].empty()) {
+        path_ref[m] = path_length(m, X);
+        std::string names;
+        for (const PathPoints& pp : muscle_paths[m]) names += (names.empty() ? "" : " ") + pp.name;
+        say("muscle '" + spec.emg.muscles[m].name + "': skeleton path " + names + ", " + Fmt(path_ref[m], 4) +
+            " mm at q_ref (muscle_paths.csv)");
+      }
+  }
   std::unique_ptr<CvodeActivation> cvode;
   std::unique_ptr<SuppliedActivation> supplied;
   ActivationSource* act_src = nullptr;
@@ -718,7 +847,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
 
   // 6. Outputs of a converged state.
   Writers w;
-  w.Open(opt.out_dir, opt.resume);
+  w.Open(opt.out_dir, opt.resume, any_paths);
   int gh_bone = -1;
   for (size_t b = 0; b < spec.bones.size(); ++b)
     if (spec.bones[b].name == spec.gh_bone) gh_bone = static_cast<int>(b);
@@ -744,9 +873,16 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     const std::vector<double>& a = loop.activation();
     const Eigen::Vector3d gh = gh_bone >= 0 && gh_centre.allFinite() ? Eigen::Vector3d(mot[gh_bone] * gh_centre)
                                                                           : Eigen::Vector3d::Zero();
+    std::vector<Eigen::Isometry3d> X_paths;
+    if (any_paths) X_paths = sk.fe_system->BodyPoses(q_at(t));
     for (size_t m = 0; m < muscles.size(); ++m) {
       const std::vector<Eigen::Vector3d> line = LineOfAction(mesh, lines[m], -1, s.u);
       const double L = PolylineLength(line);
+      if (!muscle_paths[m].empty()) {
+        const double P = path_length(m, X_paths);
+        w.paths << Fmt(t) << "," << muscles[m].name << "," << Fmt(L) << "," << Fmt(P) << ","
+                << Fmt(L / lines[m].reference_length) << "," << Fmt(P / path_ref[m]) << "\n";
+      }
       fem::Reaction r;
       if (fe.solver().internal_force().size())
         r = fe.solver().ReactionOn(spec.emg.muscles[m].name + "_insertion", s, gh);
@@ -819,9 +955,13 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
          << (opt.isometric_activation ? Fmt(*opt.isometric_activation, 17) : std::string("none"))
          << " at_reference=" << opt.at_reference << " no_contact=" << opt.no_contact;
   if (isometric && opt.isometric_hold >= 0) optstr << " hold=" << Fmt(opt.isometric_hold, 17);
-  const std::string fingerprint = fem::io::FingerprintFiles({spec.source, spec.problem});
-  const std::vector<std::string> trial_outputs = {"muscles.csv", "fiber_stretch.csv", "lines_of_action.csv",
-                                                  "bone_motions.csv"};
+  // A coordinates file is the motion itself: a changed one is a different trial.
+  std::vector<std::string> fingerprinted = {spec.source, spec.problem};
+  if (!spec.skeleton.coordinates.empty()) fingerprinted.push_back(spec.skeleton.coordinates);
+  const std::string fingerprint = fem::io::FingerprintFiles(fingerprinted);
+  std::vector<std::string> trial_outputs = {"muscles.csv", "fiber_stretch.csv", "lines_of_action.csv",
+                                            "bone_motions.csv"};
+  if (any_paths) trial_outputs.push_back("muscle_paths.csv");
   int step = 0;
   size_t i_start = 0;
   double wall_before = 0;  // a resumed run: the wall time before its checkpoint

@@ -24,7 +24,7 @@ TEST(TrialFile, GlobMatchesStarsAnywhere) {
 
 TEST(TrialFile, ShippedExamplesParse) {
   for (const char* f : {"/examples/box_lift/box_lift.xml", "/examples/box_lift/box_lift_fv.xml",
-                        "/examples/propulsion/propulsion.xml"}) {
+                        "/examples/propulsion/propulsion.xml", "/examples/abduction/abduction.xml"}) {
     SCOPED_TRACE(f);
     const TrialSpec s = ReadTrialFile(std::string(COSIM_SOURCE_DIR) + f);
     EXPECT_EQ(s.emg.muscles.size(), 4u);
@@ -131,6 +131,44 @@ TEST(TrialFile, SynthesizedEmgNeedsNoFile) {
   const TrialSpec t = ParseTrialFile(s, "t.xml", "/base");
   EXPECT_EQ(t.emg.synthesize, "mulroy1996");
   EXPECT_TRUE(t.emg.file.empty());
+}
+
+TEST(TrialFile, CoordinatesFileReplacesTheMarkers) {
+  const std::string sk = R"(<skeleton model="s.osim" markers="m.c3d"/>)";
+  auto with_skeleton = [&](const std::string& k, const std::string& extra = "") {
+    std::string s = WithStep(extra);
+    s.replace(s.find(sk), sk.size(), k);
+    return s;
+  };
+  const TrialSpec t =
+      ParseTrialFile(with_skeleton(R"(<skeleton model="s.osim" coordinates="q.mot" offset="true"/>)"), "t.xml", "/base");
+  EXPECT_EQ(t.skeleton.coordinates, "/base/q.mot");
+  EXPECT_TRUE(t.skeleton.markers.empty());
+  EXPECT_TRUE(t.skeleton.coordinates_offset);
+  // Exactly one of markers and coordinates; the marker-trial options do not go with coordinates.
+  for (const auto& [k, what] : std::vector<std::pair<std::string, std::string>>{
+           {R"(<skeleton model="s.osim"/>)", "needs either 'markers'"},
+           {R"(<skeleton model="s.osim" markers="m.c3d" coordinates="q.mot"/>)", "needs either 'markers'"},
+           {R"(<skeleton model="s.osim" coordinates="q.mot" lowpass_hz="6"/>)", "'lowpass_hz' is for a marker trial"},
+           {R"(<skeleton model="s.osim" coordinates="q.mot"><rename trial="A" model="B"/></skeleton>)",
+            "<rename> is for a marker trial"},
+           {R"(<skeleton model="s.osim" markers="m.c3d" offset="true"/>)", "'offset' goes with 'coordinates'"}}) {
+    const std::string e = ErrorOf(with_skeleton(k));
+    EXPECT_NE(e.find("t.xml:4"), std::string::npos) << k << ": " << e;
+    EXPECT_NE(e.find(what), std::string::npos) << k << ": " << e;
+  }
+  // A marker-defined cycle needs markers.
+  std::string marker_cycle = with_skeleton(R"(<skeleton model="s.osim" coordinates="q.mot"/>)");
+  const std::string cyc = R"(<cycle source="times" start="0" end="1"/>)";
+  marker_cycle.replace(marker_cycle.find(cyc), cyc.size(), R"(<cycle source="marker" marker="HAND"/>)");
+  const std::string e = ErrorOf(marker_cycle);
+  EXPECT_NE(e.find("t.xml:9"), std::string::npos) << e;
+  EXPECT_NE(e.find("needs a marker trial"), std::string::npos) << e;
+  // <muscle paths>: the skeleton's 1D paths of the muscle.
+  std::string paths = WithStep("");
+  const std::string m = R"(channels="A"/>)";
+  paths.replace(paths.find(m), m.size(), R"(channels="A" paths="DELT1 DELT2"/>)");
+  EXPECT_EQ(ParseTrialFile(paths, "t.xml", "/base").emg.muscles[0].paths, (std::vector<std::string>{"DELT1", "DELT2"}));
 }
 
 // Two muscles meshed apart (two boxes with no shared node) and a region shared by

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@
 #include "emg/synthetic.h"
 #include "mocap/sto.h"
 #include "fem/io/vtu_reader.h"
+#include "multibody/model.h"
+#include "multibody/system.h"
 #include "tests/cli_test_util.h"
 
 namespace fs = std::filesystem;
@@ -276,4 +279,140 @@ TEST(TrialCliTest, FullActivationSweepPointCompletesWithForceVelocity) {
   EXPECT_GT(belly_max, 0.1) << last;
   EXPECT_LT(belly_max, 0.3 * 1.5 * 1.05) << last;
   EXPECT_EQ(apo_max, 0.0) << last;
+}
+
+// <skeleton coordinates="...">: a .mot of joint coordinates drives the skeleton without IK
+// (here offsets from q_ref: glenohumeral elevation +0 to +6 deg), and <muscle paths> writes
+// the skeleton's 1D via-point path lengths next to the FE MTU lengths (muscle_paths.csv).
+// Checked against the file itself (ik.mot: the offsets, every other coordinate constant),
+// against muscles.csv (the same FE length) and against the via-point polyline recomputed here
+// from the .osim with the skeleton's forward kinematics at the ik.mot coordinates.
+TEST(TrialCliTest, CoordinatesFileDrivesTheSkeletonAndThePathsAreWritten) {
+  const cosim::test::ScratchDir scratch;
+  const std::string src = COSIM_SOURCE_DIR;
+  {
+    std::ofstream mot(scratch / "elevate.mot");
+    mot << "Coordinates\nversion=1\nnRows=3\nnColumns=2\ninDegrees=yes\nendheader\ntime\tshoulder_ele\n"
+           "-0.1\t0\n0.05\t3\n0.2\t6\n";
+  }
+  std::string xml = Slurp(src + "/examples/abduction/abduction.xml");
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const size_t at = xml.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    xml.replace(at, a.size(), b);
+  };
+  replace("../../models/", src + "/models/");
+  replace("../../models/", src + "/models/");
+  replace("../../models/", src + "/models/");
+  replace("coordinates=\"abduction.mot\"", "coordinates=\"elevate.mot\" offset=\"true\"");
+  replace("<cycle source=\"times\" start=\"0\" end=\"3.1\"", "<cycle source=\"times\" start=\"0\" end=\"0.05\"");
+  replace("<output every=\"4\"", "<output every=\"1\"");
+  std::ofstream(scratch / "t.xml") << xml;
+  const std::string out = scratch / "run";
+  const std::string cmd = std::string(COSIM_EXE) + " trial run " + scratch / "t.xml" + " --passive --threads 1 --quiet";
+  ASSERT_EQ(Shell(cmd + " --out " + out + " > " + out + ".log 2>&1"), 0) << Slurp(out + ".log");
+
+  // ik.mot: shoulder_ele follows the offsets; the others do not move.
+  const cosim::mocap::Table ik = cosim::mocap::ReadSto(out + "/ik.mot");
+  ASSERT_TRUE(ik.in_degrees);
+  ASSERT_EQ(ik.NumRows(), 3);
+  const int ele = ik.ColumnIndex("shoulder_ele");
+  ASSERT_GE(ele, 0);
+  EXPECT_NEAR(ik.data(1, ele) - ik.data(0, ele), 3.0, 1e-9);
+  EXPECT_NEAR(ik.data(2, ele) - ik.data(0, ele), 6.0, 1e-9);
+  for (int c = 0; c < ik.NumColumns(); ++c)
+    if (c != ele) {
+      EXPECT_EQ(ik.data(0, c), ik.data(2, c)) << ik.labels[c];
+    }
+
+  // The skeleton, to recompute the paths: forward kinematics at the coordinates of time t.
+  const cosim::multibody::Model model =
+      cosim::multibody::ReadOsim(src + "/models/shoulder/wu/Wu_Shoulder_Model_via_points.osim", false);
+  const cosim::multibody::SkeletonSystem sys(model);
+  // The skeleton interpolates ik.mot by natural cubic splines: through these collinear
+  // samples (20 deg/s throughout) that is the straight line.
+  auto coordinates_at = [&](double t) {
+    Eigen::VectorXd q = sys.DefaultCoordinates();
+    int r = t <= ik.time[1] ? 0 : 1;
+    const double s = std::clamp((t - ik.time[r]) / (ik.time[r + 1] - ik.time[r]), 0.0, 1.0);
+    for (int c = 0; c < ik.NumColumns(); ++c) {
+      const int i = sys.CoordinateIndex(ik.labels[c]);
+      EXPECT_GE(i, 0) << ik.labels[c];
+      const double v = (1 - s) * ik.data(r, c) + s * ik.data(r + 1, c);
+      q(i) = sys.coordinate(i).rotational ? v * M_PI / 180 : v;
+    }
+    return q;
+  };
+  auto path_mm = [&](const std::vector<std::string>& names, const Eigen::VectorXd& q) {
+    const std::vector<Eigen::Isometry3d> X = sys.BodyPoses(q);
+    double sum = 0;
+    for (const std::string& n : names) {
+      std::vector<Eigen::Vector3d> p;
+      for (const auto& pt : model.path_points)
+        if (pt.muscle == n) {
+          const int b = model.BodyIndex(pt.body);
+          p.push_back(b < 0 ? pt.location : Eigen::Vector3d(X[b] * pt.location));
+        }
+      EXPECT_GE(p.size(), 2u) << n;
+      for (size_t k = 1; k < p.size(); ++k) sum += 1e3 * (p[k] - p[k - 1]).norm();
+    }
+    return sum / names.size();
+  };
+  const std::map<std::string, std::vector<std::string>> paths = {
+      {"deltoid", {"DELT1", "DELT2", "DELT3"}}, {"supraspinatus", {"SUPSP"}},
+      {"infraspinatus", {"INFSP"}}, {"subscapularis", {"SUBSC"}}};
+
+  // muscles.csv: the FE length per (time, muscle).
+  std::map<std::pair<std::string, std::string>, std::string> fe_length;
+  {
+    std::ifstream f(out + "/muscles.csv");
+    std::string line;
+    while (std::getline(f, line)) {
+      if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
+      std::stringstream ss(line);
+      std::string t, m, a, l;
+      std::getline(ss, t, ',');
+      std::getline(ss, m, ',');
+      std::getline(ss, a, ',');
+      std::getline(ss, l, ',');
+      fe_length[{t, m}] = l;
+    }
+  }
+  std::ifstream f(out + "/muscle_paths.csv");
+  std::string line;
+  int rows = 0;
+  double moved = 0;
+  std::map<std::string, double> first_path;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("time", 0) == 0) {
+      EXPECT_EQ(line, "time,muscle,mtu_length,path_length,mtu_stretch,path_stretch");
+      continue;
+    }
+    std::stringstream ss(line);
+    std::string t, m, L, P, Ls, Ps;
+    for (std::string* c : {&t, &m, &L, &P, &Ls, &Ps}) std::getline(ss, *c, ',');
+    ASSERT_TRUE(paths.count(m)) << line;
+    ++rows;
+    EXPECT_EQ(L, (fe_length[{t, m}])) << "muscles.csv and muscle_paths.csv disagree at " << t << " " << m;
+    const double expected = path_mm(paths.at(m), coordinates_at(std::stod(t)));
+    EXPECT_NEAR(std::stod(P), expected, 1e-6 * expected) << line;
+    if (!first_path.count(m)) first_path[m] = std::stod(P);
+    moved = std::max(moved, std::abs(std::stod(P) - first_path[m]));
+    // The stretch is over the path at q_ref (the file's first row: offset 0).
+    EXPECT_NEAR(std::stod(Ps), expected / path_mm(paths.at(m), coordinates_at(-0.1)), 1e-9) << line;
+  }
+  EXPECT_EQ(rows, 4 * 3) << "the cycle's three output times (0, 0.025, 0.05 s), 4 muscles each";
+  EXPECT_GT(moved, 0.1) << "3 deg of elevation moves some path by more than 0.1 mm";
+
+  // A column that is no coordinate of the model: an error naming the file and the column.
+  {
+    std::ofstream mot(scratch / "elevate.mot");
+    mot << "Coordinates\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\ntime\tshoulder_elevation\n"
+           "-0.1\t0\n0.2\t6\n";
+  }
+  EXPECT_EQ(Shell(cmd + " --dry-run --out " + scratch / "bad" + " > " + scratch / "bad.log" + " 2>&1"), 1);
+  EXPECT_NE(Slurp(scratch / "bad.log").find("elevate.mot: column 'shoulder_elevation' is not a coordinate of"),
+            std::string::npos)
+      << Slurp(scratch / "bad.log");
 }
