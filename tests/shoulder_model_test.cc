@@ -43,12 +43,14 @@ const std::string kModelDir = std::string(COSIM_SOURCE_DIR) + "/models/shoulder"
 struct Built {
   std::string* dir_;
   meshing::BuildResult* result_;
+  std::string res;  // the resolution: coarse or default
 };
 
 void RebuildReproducesTheCommittedFiles(const Built& b) {
   const std::string* dir_ = b.dir_;
-  const auto ref = fem::io::ReadVtuData(kModelDir + "/coarse/shoulder_coarse.vtu");
-  const auto now = fem::io::ReadVtuData(*dir_ + "/shoulder_coarse.vtu");
+  const std::string name = "/shoulder_" + b.res;
+  const auto ref = fem::io::ReadVtuData(kModelDir + "/" + b.res + name + ".vtu");
+  const auto now = fem::io::ReadVtuData(*dir_ + name + ".vtu");
   ASSERT_EQ(now.mesh.NumNodes(), ref.mesh.NumNodes());
   ASSERT_EQ(now.mesh.connectivity, ref.mesh.connectivity);
   EXPECT_EQ(now.mesh.element_region, ref.mesh.element_region);
@@ -60,7 +62,8 @@ void RebuildReproducesTheCommittedFiles(const Built& b) {
   EXPECT_LT(dx, 1e-6) << "node positions [mm]";
   EXPECT_LT(df, 1e-6) << "fibres";
   // The problem file (all node and facet sets) is identical text.
-  EXPECT_EQ(test::Slurp(*dir_ + "/shoulder_coarse.xml"), test::Slurp(kModelDir + "/coarse/shoulder_coarse.xml"));
+  EXPECT_EQ(test::Slurp(*dir_ + name + ".xml"), test::Slurp(kModelDir + "/" + b.res + name + ".xml"));
+  EXPECT_EQ(test::Slurp(*dir_ + "/frames.txt"), test::Slurp(kModelDir + "/" + b.res + "/frames.txt"));
 }
 
 // The MTUs of the written mesh as its connected element sets (each MTU is
@@ -131,7 +134,13 @@ void MtuVolumesWithinTwoPercentOfTheSourceSurfaces(const Built& b) {
     EXPECT_GT(m.origin_nodes, 0) << m.name;
     EXPECT_GT(m.insertion_nodes, 0) << m.name;
   }
-  EXPECT_LE(result_->dofs, 20000);  // coarse: at most about 20,000 dofs
+  if (b.res == "coarse") {
+    EXPECT_LE(result_->dofs, 20000);  // coarse: at most about 20,000 dofs
+  } else {
+    // default: at least 3 Tet10 elements through every tendon (its thickness over the
+    // tendon elements' mean edge).
+    for (const auto& m : result_->mtus) EXPECT_GE(m.tendon_elements_through, 3.0) << m.name;
+  }
 }
 
 // Shortest distance from p to a triangle surface: the minimum over triangles of
@@ -175,7 +184,7 @@ void FusionZoneAndAttachmentAreas(const Built& b) {
   // borders).
   ASSERT_FALSE(b.result_->attachments.empty());
   const meshing::ModelConfig c = meshing::ReadModelConfig(kModelDir + "/shoulder_model.xml");
-  const double tolerance = c.contact_distance + c.Resolution("coarse").voxel;
+  const double tolerance = c.contact_distance + c.Resolution(b.res).voxel;
   std::map<std::string, fem::TriSurface> bones;
   for (const meshing::BoneConfig& bone : c.bones) {
     fem::TriSurface s = fem::io::ReadSurface(bone.surface.path);
@@ -317,11 +326,11 @@ double CheckPositiveJacobians(const fem::Mesh& mesh) {
 
 void ValidElementsAndStressFreeAtQref(const Built& b) {
   const std::string* dir_ = b.dir_;
-  fem::io::Problem p = fem::io::ReadProblem(*dir_ + "/shoulder_coarse.xml");  // validates the mesh
+  fem::io::Problem p = fem::io::ReadProblem(*dir_ + "/shoulder_" + b.res + ".xml");  // validates the mesh
   EXPECT_EQ(p.model.mesh.element_type, fem::ElementType::kTet10);
   const double ratio = CheckPositiveJacobians(p.model.mesh);
   EXPECT_GT(ratio, 0.0);
-  std::printf("coarse model: %d Tet10, smallest det J ratio (min / max per element) %.3f\n",
+  std::printf("%s model: %d Tet10, smallest det J ratio (min / max per element) %.3f\n", b.res.c_str(),
               p.model.mesh.NumElements(), ratio);
   EXPECT_GT(p.contact_pairs.size(), 4u);
   fem::Solver solver(p.model);
@@ -332,12 +341,12 @@ void ValidElementsAndStressFreeAtQref(const Built& b) {
   EXPECT_LT(solver.internal_force().cwiseAbs().maxCoeff(), 1e-9);
 }
 
-TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressFree) {
+void RebuildAndCheck(const std::string& resolution) {
   const test::ScratchDir scratch;
-  Built b{new std::string(scratch.path()), nullptr};
+  Built b{new std::string(scratch.path()), nullptr, resolution};
   const meshing::ModelConfig c = meshing::ReadModelConfig(kModelDir + "/shoulder_model.xml");
   meshing::BuildOptions o;
-  o.resolution = "coarse";
+  o.resolution = resolution;
   o.out_dir = *b.dir_;
   o.render = false;
   b.result_ = new meshing::BuildResult(meshing::BuildModel(c, o));
@@ -364,6 +373,12 @@ TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressF
   delete b.dir_;
   delete b.result_;
 }
+
+TEST(ShoulderCoarseTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressFree) { RebuildAndCheck("coarse"); }
+
+// The default resolution (28,312 Tet10, 157,845 dofs): the same checks, and at least three
+// elements through every tendon. About a minute to rebuild on the 2-core VM.
+TEST(ShoulderDefaultTest, RebuildMatchesCommittedFilesVolumesNoPenetrationStressFree) { RebuildAndCheck("default"); }
 
 TEST(ShoulderModelInput, BadInputNamesTheFile) {
   const test::ScratchDir scratch;
