@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Wall time of the co-simulation on the coarse shoulder model: a trial run for its
+# Wall time of the co-simulation on a shoulder model (coarse by default; the default resolution
+# with examples/box_lift/box_lift_fv_default.xml): a trial run for its
 # positioning and the first N cycle steps, then the figures that decide a cycle's cost.
 #   bench/trial_cycle.sh [TRIAL.xml] [N] [extra cosim trial run options]
 #   bench/trial_cycle.sh examples/box_lift/box_lift.xml 10 --no-contact
 # Prints: the positioning time, seconds per 25 ms (or the file's dt) cycle step, FE
 # sub-steps, Newton iterations and factorisations per step, the phase breakdown of the
 # summary (skeleton, EMG, activation, poses, assembly, factorisation, solves, outputs), and
-# the projected time of the whole cycle from the measured steps. Figures are of the machine
-# it runs on; nothing is asserted.
+# the projected time of the whole cycle from the measured steps, and the peak resident memory.
+# Figures are of the machine it runs on; nothing is asserted.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -46,3 +47,4 @@ awk -v total="$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" '
     printf "projected cycle (%d steps): %.0f s (%.1f min) after positioning; whole process so far %.0f s\n", of, per * of, per * of / 60, total
   }' "$log"
 grep -E "^[a-z_]+: (completed|stopped|FAILED)" "$log" | sed 's/^/summary: /'
+grep -h "^peak memory" "$out/run/summary.txt" 2>/dev/null | sed 's/^/summary: /' || true

@@ -1,6 +1,7 @@
 #include "coupling/trial_run.h"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -1147,6 +1148,11 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
     << " [assembly " << Fmt(res.assemble_s, 4) << ", factorisation " << Fmt(res.factor_s, 4) << ", solves "
     << Fmt(res.solve_s, 4) << "], outputs " << Fmt(res.output_s, 3) << ")\n";
   s << cyc.how << "\n";
+  {
+    struct rusage ru {};
+    if (getrusage(RUSAGE_SELF, &ru) == 0)  // ru_maxrss: KiB on Linux
+      s << "peak memory (resident) " << Fmt(ru.ru_maxrss / 1024.0, 4) << " MiB" << (opt.resume ? " (this process, since the resume)" : "") << "\n";
+  }
   if (!resume_note.empty()) s << resume_note << "\n";
   if (!res.ellipticity.empty()) s << "strong ellipticity " << res.ellipticity << "\n";
   if (!fv_note.empty()) s << fv_note << "\n";
