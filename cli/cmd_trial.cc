@@ -20,7 +20,8 @@ namespace cosim::cli {
 namespace {
 void Usage(std::FILE* to) {
   std::fprintf(to,
-               "usage: cosim trial run FILE --out DIR [--passive] [--isometric A [--at-reference] [--hold S]] [--max-steps N]\n"
+               "usage: cosim trial run FILE --out DIR [--passive | --activation A | --isometric A [--at-reference] [--hold S]]\n"
+               "                          [--max-steps N] [--no-contact]\n"
                "                          [--threads N] [--quiet] [--verbose] [--dry-run]\n"
                "                          [--checkpoint N] [--resume DIR]\n"
                "  FILE           trial file (<cosim_trial>, coupling/TRIAL_FORMAT.md)\n"
@@ -28,6 +29,8 @@ void Usage(std::FILE* to) {
                "                 fiber_stretch.csv, lines_of_action.csv, bone_motions.csv,\n"
                "                 excitation.sto, summary.txt\n"
                "  --passive      activation held at 0 (the passive twin of the run)\n"
+               "  --activation A every muscle at the constant activation A in [0, 1] through the\n"
+               "                 motion (ramped from 0 over the positioning) instead of the EMG's\n"
                "  --isometric A  at the cycle's first pose, every muscle ramped to activation A\n"
                "                 in [0, 1] and held (the study's activation sweep)\n"
                "  --at-reference with --isometric: at the model's reference pose q_ref instead\n"
@@ -144,6 +147,10 @@ int TrialCommand(const Args& args) {
         const double v = ParseFiniteNumber(a, value());
         if (v < 0 || v > 1) throw std::invalid_argument("--isometric: activation must be in [0, 1]");
         o.isometric_activation = v;
+      } else if (a == "--activation") {
+        const double v = ParseFiniteNumber(a, value());
+        if (v < 0 || v > 1) throw std::invalid_argument("--activation: must be in [0, 1]");
+        o.constant_activation = v;
       } else if (a == "--at-reference") {
         o.at_reference = true;
       } else if (a == "--hold") {
@@ -186,6 +193,8 @@ int TrialCommand(const Args& args) {
     }
     if (o.isometric_hold >= 0 && !o.isometric_activation)
       throw std::invalid_argument("--hold goes with --isometric A");
+    if (o.constant_activation && (o.passive || o.isometric_activation))
+      throw std::invalid_argument("--activation A is a run of its own: not with --passive or --isometric");
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "cosim trial: %s\n", e.what());
     return 2;

@@ -813,7 +813,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   std::unique_ptr<CvodeActivation> cvode;
   std::unique_ptr<SuppliedActivation> supplied;
   ActivationSource* act_src = nullptr;
-  if (isometric) {
+  if (isometric || opt.constant_activation) {
     supplied = std::make_unique<SuppliedActivation>(static_cast<int>(muscles.size()), t_pos);
     act_src = supplied.get();
   } else if (!opt.passive) {
@@ -943,6 +943,8 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   res.simulated_s = t_end - t_cycle;
   say(std::string(isometric ? "isometric activation " + Fmt(*opt.isometric_activation, 3) +
                                   (hold_reference ? " at the reference pose q_ref" : " at the cycle's first pose")
+                            : opt.constant_activation ? "constant activation " + Fmt(*opt.constant_activation, 3) +
+                                                            " through the motion"
                             : (opt.passive ? "passive run (activation 0)" : "active run")) +
       ": " + std::to_string(n_pos) + " positioning steps, then " + std::to_string(n_cyc) + " steps of " +
       Fmt((t_end - t_cycle) / n_cyc, 4) + " s (" + Fmt(t_cycle, 5) + "-" + Fmt(t_end, 5) + " s)");
@@ -956,6 +958,7 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
          << (opt.isometric_activation ? Fmt(*opt.isometric_activation, 17) : std::string("none"))
          << " at_reference=" << opt.at_reference << " no_contact=" << opt.no_contact;
   if (isometric && opt.isometric_hold >= 0) optstr << " hold=" << Fmt(opt.isometric_hold, 17);
+  if (opt.constant_activation) optstr << " activation=" << Fmt(*opt.constant_activation, 17);
   // A coordinates file is the motion itself: a changed one is a different trial.
   std::vector<std::string> fingerprinted = {spec.source, spec.problem};
   if (!spec.skeleton.coordinates.empty()) fingerprinted.push_back(spec.skeleton.coordinates);
@@ -1072,10 +1075,13 @@ TrialRunResult RunTrial(const TrialSpec& spec, const TrialRunOptions& opt, std::
   const double done0 = i_start > 0 ? std::max(0.0, (times[i_start - 1] - t_cycle) / (t_end - t_cycle)) : 0.0;
   for (size_t i = i_start; i < times.size(); ++i) {
     const double t = times[i];
-    if (supplied) {
+    if (supplied && isometric) {
       const double a = *opt.isometric_activation;
       const double s = std::clamp((t - t_cycle) / spec.cycle.positioning, 0.0, 1.0);  // ramp after positioning
       supplied->Set(t, std::vector<double>(muscles.size(), a * s));
+    } else if (supplied) {  // constant activation: ramped during the positioning, then held
+      const double s = std::clamp((t - t_pos) / spec.cycle.positioning, 0.0, 1.0);
+      supplied->Set(t, std::vector<double>(muscles.size(), *opt.constant_activation * s));
     }
     const CoStepReport r = loop.Advance(t);
     res.poses_s += r.poses_seconds;

@@ -55,6 +55,9 @@ struct TrialRunOptions {
   // With isometric_activation: how long the activation is held after its ramp [s]
   // (the ramp takes the cycle's positioning time); < 0: as long as the ramp.
   double isometric_hold = -1.0;
+  // The cycle's motion with every muscle at this constant activation instead of the EMG's
+  // (ramped from 0 over the positioning): e.g. taut muscles through a prescribed motion.
+  std::optional<double> constant_activation;
   int threads = 0;
   bool quiet = false;
   bool verbose = false;          // every FE attempt's residual history

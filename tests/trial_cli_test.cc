@@ -405,6 +405,32 @@ TEST(TrialCliTest, CoordinatesFileDrivesTheSkeletonAndThePathsAreWritten) {
   EXPECT_EQ(rows, 4 * 3) << "the cycle's three output times (0, 0.025, 0.05 s), 4 muscles each";
   EXPECT_GT(moved, 0.1) << "3 deg of elevation moves some path by more than 0.1 mm";
 
+  // --activation A: the same motion with every muscle at activation A in the cycle (ramped from
+  // 0 over the positioning), not the EMG's.
+  const std::string act = scratch / "act";
+  ASSERT_EQ(Shell(std::string(COSIM_EXE) + " trial run " + scratch / "t.xml" + " --activation 0.1 --threads 1 --quiet --out " +
+                  act + " > " + act + ".log 2>&1"),
+            0)
+      << Slurp(act + ".log");
+  {
+    std::ifstream m(act + "/muscles.csv");
+    int at = 0, rows_a = 0;
+    while (std::getline(m, line)) {
+      if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
+      std::stringstream ss(line);
+      std::string t, mu, a;
+      std::getline(ss, t, ',');
+      std::getline(ss, mu, ',');
+      std::getline(ss, a, ',');
+      ++rows_a;
+      at += std::stod(a) == 0.1;
+    }
+    EXPECT_EQ(rows_a, 12);
+    EXPECT_EQ(at, 12) << "every muscle at activation 0.1 at every output of the cycle";
+  }
+  EXPECT_EQ(Shell(cmd + " --activation 0.1 --out " + scratch / "x" + " > " + scratch / "x.log" + " 2>&1"), 2);
+  EXPECT_NE(Slurp(scratch / "x.log").find("--activation A is a run of its own"), std::string::npos) << Slurp(scratch / "x.log");
+
   // A column that is no coordinate of the model: an error naming the file and the column.
   {
     std::ofstream mot(scratch / "elevate.mot");
