@@ -335,12 +335,13 @@ TriSurface ParseVtp(std::string_view bytes, const std::string& source) {
   size_t begin = 0;
   for (size_t p = 0; p < offs.size(); ++p) {
     const double e = offs[p];
-    if (e < static_cast<double>(begin) || e > static_cast<double>(conn.size()))
+    // Negated comparisons: a NaN offset fails them too (and is never converted to size_t).
+    if (!(e >= static_cast<double>(begin) && e <= static_cast<double>(conn.size())) || e != std::floor(e))
       Fail(source, "<Polys> offsets[" + std::to_string(p) + "] = " + std::to_string(e) + " out of range");
     const size_t end = static_cast<size_t>(e);
     std::vector<int> poly;
     for (size_t k = begin; k < end; ++k) {
-      if (conn[k] < 0 || conn[k] >= np)
+      if (!(conn[k] >= 0 && conn[k] < np) || conn[k] != std::floor(conn[k]))
         Fail(source, "<Polys> connectivity[" + std::to_string(k) + "] = " + std::to_string(conn[k]) +
                          " is not a point index (" + std::to_string(np) + " points)");
       poly.push_back(static_cast<int>(conn[k]));

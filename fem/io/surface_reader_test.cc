@@ -92,6 +92,26 @@ TEST(SurfaceReader, MalformedInputNamesThePlace) {
              "</Piece></PolyData></VTKFile>",
              "bad.vtp");
   }, "connectivity[2] = 5");
+  // A fractional point index or offset is refused, not truncated (the checks are written so
+  // that a NaN from binary data fails them as well; ASCII "nan" is refused on reading).
+  for (const char* conn : {"0 1 1.5"}) {
+    ExpectError([&] {
+      ParseVtp(std::string("<VTKFile type=\"PolyData\"><PolyData><Piece NumberOfPoints=\"3\" NumberOfPolys=\"1\">"
+                           "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 0 1 0"
+                           "</DataArray></Points><Polys><DataArray type=\"Float64\" Name=\"connectivity\" format=\"ascii\">") +
+                   conn + "</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">3</DataArray></Polys>"
+                          "</Piece></PolyData></VTKFile>",
+               "nan.vtp");
+    }, "connectivity[2]");
+  }
+  ExpectError([] {
+    ParseVtp("<VTKFile type=\"PolyData\"><PolyData><Piece NumberOfPoints=\"3\" NumberOfPolys=\"1\">"
+             "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 0 1 0"
+             "</DataArray></Points><Polys><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2"
+             "</DataArray><DataArray type=\"Float64\" Name=\"offsets\" format=\"ascii\">2.5</DataArray></Polys>"
+             "</Piece></PolyData></VTKFile>",
+             "nanoff.vtp");
+  }, "offsets[0]");
   ExpectError([] { ParseVtp("<VTKFile type=\"UnstructuredGrid\"/>", "grid.vtp"); }, "PolyData expected");
   ExpectError([] { ReadSurface("/nonexistent/x.ply"); }, "x.ply");
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <sstream>
 
 #include <tinyxml2.h>
 
@@ -321,11 +322,14 @@ VtuData VtuParser::Parse() {
   double prev = 0;
   mesh.connectivity.reserve(conn.size());
   for (int64_t c = 0; c < nc; ++c) {
-    const int t = static_cast<int>(types[c]);
-    if (t != 10 && t != 24) {
-      Fail(type_da, "cell " + std::to_string(c) + " (0-based) has VTK cell type " + std::to_string(t) +
+    // Compared as read: a type like 1e108 or NaN must not be converted to int first.
+    if (types[c] != 10 && types[c] != 24) {
+      std::ostringstream v;
+      v << types[c];
+      Fail(type_da, "cell " + std::to_string(c) + " (0-based) has VTK cell type " + v.str() +
                         "; only 10 (tetra) and 24 (quadratic tetra) are supported");
     }
+    const int t = static_cast<int>(types[c]);
     if (cell_type == 0) cell_type = t;
     if (t != cell_type) Fail(type_da, "cell " + std::to_string(c) + " (0-based) mixes linear and quadratic tetrahedra");
     const int npe = t == 10 ? 4 : 10;
@@ -397,8 +401,10 @@ VtuData VtuParser::Parse() {
     for (auto& [value, id] : id_of) {
       id = static_cast<int>(mesh.region_names.size());
       auto it = names.find(value);
-      mesh.region_names.push_back(it != names.end() ? it->second
-                                                    : "region_" + std::to_string(static_cast<long long>(value)));
+      std::ostringstream label;  // an integer id as such; any other finite value as printed
+      if (value == std::floor(value) && std::abs(value) < 9e15) label << static_cast<long long>(value);
+      else label << value;
+      mesh.region_names.push_back(it != names.end() ? it->second : "region_" + label.str());
     }
     for (double v : region->values) mesh.element_region.push_back(id_of.at(v));
   } else {

@@ -212,6 +212,35 @@ TEST(VtuReaderTest, HugeNumberOfPointsIsRefused) {
   EXPECT_NE(msg.find("NumberOfPoints says 9223372036854775807"), std::string::npos) << msg;
 }
 
+// A cell type far outside int (the vtu fuzzer: 1.2e108 was converted to int before the
+// check, undefined behaviour) is refused as read; a region id that is no integer is kept
+// as a region of its own, named by its value.
+TEST(VtuReaderTest, CellTypesAndRegionIdsAreCheckedBeforeConversion) {
+  const std::string a = ReadFileBytes(TestData("vtk_cube_ascii.vtu"));
+  for (const char* type : {"1e108", "nan", "10.5", "-1e300"}) {
+    std::string bad = a;
+    const std::string ten = "10 10 10 10 10 10";
+    bad.replace(bad.find(ten), ten.size(), std::string("10 10 ") + type + " 10 10 10");
+    bad.replace(bad.find("type=\"UInt8\" Name=\"types\""), 30, "type=\"Float64\" Name=\"types\"");
+    const std::string msg = MeshErrorOf([&] { ParseVtu(bad, "types.vtu"); });
+    EXPECT_NE(msg.find("cell 2 (0-based) has VTK cell type"), std::string::npos) << type << ": " << msg;
+  }
+  // Region ids 3..7 in the file: one of them 1e300 (finite, no integer type holds it).
+  std::string big = a;
+  const size_t r = big.find("Name=\"region\"");
+  ASSERT_NE(r, std::string::npos);
+  const size_t v0 = big.find('>', r) + 1;
+  const size_t v1 = big.find('<', v0);
+  std::string ids = big.substr(v0, v1 - v0);
+  const size_t first = ids.find_first_of("0123456789");
+  const size_t end = ids.find_first_not_of("0123456789", first);
+  ids.replace(first, end - first, "1e300");
+  big.replace(v0, v1 - v0, ids);
+  big.replace(big.find("type=\"Int32\" Name=\"region\""), 28, "type=\"Float64\" Name=\"region\"");
+  const Mesh m = ParseVtu(big, "big.vtu").mesh;
+  EXPECT_NE(std::find(m.region_names.begin(), m.region_names.end(), "region_1e+300"), m.region_names.end());
+}
+
 // A writer test mesh: the VTK cube with named regions and fibers.
 Mesh CubeMesh() {
   Mesh m = ReadVtu(TestData("vtk_cube_ascii.vtu"));
