@@ -724,14 +724,33 @@ struct QuadHit {
   double g = 0.0;
 };
 
+// Squared distance from p to the box of facet xf's Bezier control net (corners, and
+// 2 m - (a + b)/2 for the mid-edge node m of edge ab): the quadratic facet lies in the net's
+// convex hull, so this is a lower bound of its distance.
+double QuadLowerBound2(const QuadNodes& xf, const Eigen::Vector3d& p) {
+  Aabb box;
+  for (int k = 0; k < 3; ++k) box.Grow(xf[k]);
+  for (int k = 0; k < 3; ++k) box.Grow(Eigen::Vector3d(2.0 * xf[3 + k] - 0.5 * (xf[k] + xf[(k + 1) % 3])));
+  return box.Dist2(p);
+}
+
 QuadHit FindClosestQuad(const Surface& ms, const std::vector<int>& cand, const Eigen::Vector3d& xs,
                         double tiny2) {
   QuadHit best;
   best.cp.dist2 = std::numeric_limits<double>::infinity();
-  for (int f : cand) {
+  // Branch and bound: the candidates in order of their lower bound, stopping once the bound
+  // passes the best distance found (the closest-point solve on a curved facet is the cost of
+  // contact on fine meshes, where a point has tens of candidates). The result is the one of
+  // trying all: the smallest distance, the lowest facet index among equal ones.
+  thread_local std::vector<std::pair<double, int>> order;
+  order.clear();
+  for (int f : cand) order.emplace_back(QuadLowerBound2(ms.QuadX(f), xs), f);
+  std::sort(order.begin(), order.end());
+  for (const auto& [bound2, f] : order) {
+    if (bound2 > best.cp.dist2 * (1.0 + 1e-12)) break;  // the margin: round-off of the facet's point
     const QuadNodes xf = ms.QuadX(f);
     const QuadClosest cp = ClosestOnQuadTriangle(xs, xf);
-    if (cp.dist2 < best.cp.dist2) {
+    if (cp.dist2 < best.cp.dist2 || (cp.dist2 == best.cp.dist2 && f < best.facet)) {
       best.facet = f;
       best.cp = cp;
       best.x = xf;
