@@ -60,6 +60,23 @@ double ColumnMean(const cosim::mocap::Table& t, const std::string& label, double
   return n ? s / n : std::nan("");
 }
 
+// The data rows of a trial CSV output (comment and header lines skipped), split at commas:
+// for muscles.csv, cells 0-3 are time, muscle, activation, mtu_length as written.
+std::vector<std::vector<std::string>> CsvRows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 // The propulsion trial: 18 glove-height cycles, the second one simulated; the
 // synthetic Mulroy EMG, processed like a recording and normalised by the
 // synthetic MVC, has per cycle the mean of the published pattern it was made
@@ -246,17 +263,9 @@ TEST(TrialCliTest, FullActivationSweepPointCompletesWithForceVelocity) {
   bool aponeurosis = false;
   while (std::getline(csv, line)) aponeurosis = aponeurosis || line.find(",deltoid_aponeurosis,") != std::string::npos;
   EXPECT_TRUE(aponeurosis) << "no deltoid_aponeurosis rows in fiber_stretch.csv";
-  std::ifstream mus(out + "/muscles.csv");
   int full = 0;
-  while (std::getline(mus, line)) {
-    if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
-    std::stringstream ss(line);
-    std::string t, m, a;
-    std::getline(ss, t, ',');
-    std::getline(ss, m, ',');
-    std::getline(ss, a, ',');
-    if (std::abs(std::stod(a) - 1.0) < 1e-12) ++full;
-  }
+  for (const auto& r : CsvRows(out + "/muscles.csv"))
+    if (std::abs(std::stod(r.at(2)) - 1.0) < 1e-12) ++full;
   EXPECT_GE(full, 4) << "every muscle at full activation in the hold";
   // The last written state (box_lift_NNNNNN.vtu; the bones are box_lift_<bone>_NNNNNN.vtu).
   std::string last;
@@ -364,20 +373,7 @@ TEST(TrialCliTest, CoordinatesFileDrivesTheSkeletonAndThePathsAreWritten) {
 
   // muscles.csv: the FE length per (time, muscle).
   std::map<std::pair<std::string, std::string>, std::string> fe_length;
-  {
-    std::ifstream f(out + "/muscles.csv");
-    std::string line;
-    while (std::getline(f, line)) {
-      if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
-      std::stringstream ss(line);
-      std::string t, m, a, l;
-      std::getline(ss, t, ',');
-      std::getline(ss, m, ',');
-      std::getline(ss, a, ',');
-      std::getline(ss, l, ',');
-      fe_length[{t, m}] = l;
-    }
-  }
+  for (const auto& r : CsvRows(out + "/muscles.csv")) fe_length[{r.at(0), r.at(1)}] = r.at(3);
   std::ifstream f(out + "/muscle_paths.csv");
   std::string line;
   int rows = 0;
@@ -413,17 +409,10 @@ TEST(TrialCliTest, CoordinatesFileDrivesTheSkeletonAndThePathsAreWritten) {
             0)
       << Slurp(act + ".log");
   {
-    std::ifstream m(act + "/muscles.csv");
     int at = 0, rows_a = 0;
-    while (std::getline(m, line)) {
-      if (line.empty() || line[0] == '#' || line.rfind("time", 0) == 0) continue;
-      std::stringstream ss(line);
-      std::string t, mu, a;
-      std::getline(ss, t, ',');
-      std::getline(ss, mu, ',');
-      std::getline(ss, a, ',');
+    for (const auto& r : CsvRows(act + "/muscles.csv")) {
       ++rows_a;
-      at += std::stod(a) == 0.1;
+      at += std::stod(r.at(2)) == 0.1;
     }
     EXPECT_EQ(rows_a, 12);
     EXPECT_EQ(at, 12) << "every muscle at activation 0.1 at every output of the cycle";
